@@ -1,0 +1,5 @@
+import sys
+
+from ipl.cli import main
+
+sys.exit(main())

@@ -1,0 +1,82 @@
+"""IPL, IQL variant (the paper's Algorithm 2): Q-learning from preferences without a reward model.
+
+Per step, on a batch of preference windows (and, where a benchmark has one, an unlabelled batch B_o):
+  1. Q:  implied reward r = Q(s,a) − γ·V(s′); Bradley–Terry loss L_p on Σ_t r over the two segments,
+         plus λ·mean r² over B_p ∪ B_o.
+  2. V:  expectile regression of V(s) towards min_e Q_target,e(s,a).
+  3. π:  advantage-weighted regression with weights min(exp(β·(Q_target − V)), 100).
+The update order Q, V, π is the paper's (the official code runs V first; the lag is one step).
+"""
+
+from __future__ import annotations
+
+import torch
+
+from ipl import losses
+from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, step
+from ipl.networks import Critic, ValueNet
+
+
+class IPLIQL(Agent):
+    name = "ipl_iql"
+
+    def __init__(self, config, obs_dim, act_dim, seeds):
+        super().__init__(config, obs_dim, act_dim, seeds)
+        net, lr = config["network"], config["optim"]["lr"]
+        self.critic = Critic(self.runs, obs_dim, act_dim, self.hidden, net["n_critics"])
+        self.critic.reset_parameters(self.generators(self.CRITIC_STREAM))
+        self.critic_target = frozen_copy(self.critic)
+        self.value = ValueNet(self.runs, obs_dim, self.hidden)
+        self.value.reset_parameters(self.generators(self.VALUE_STREAM))
+        self.optimizers = {
+            "critic": make_adam(self.critic.parameters(), lr),
+            "value": make_adam(self.value.parameters(), lr),
+            "actor": make_adam(self.actor.parameters(), lr),
+        }
+        algo = config["algo"]
+        # λ may differ per run when runs with different λ share one process: shape (K,).
+        self.register_buffer("lam", torch.full((self.runs,), float(algo["lam"])))
+
+    def update(self, batch, step_index):
+        algo = self.config["algo"]
+        obs, actions, next_obs, _ = batch.transitions()
+        n_pairs, horizon = obs.shape[2], obs.shape[3]
+        obs, actions, next_obs = flatten_windows(obs), flatten_windows(actions), flatten_windows(next_obs)
+        discount = algo["discount"]  # no terminals inside preference segments
+
+        # 1. Q-function: preference loss on the implied reward + χ² regulariser.
+        with torch.no_grad():
+            next_v = self.value(next_obs)
+            if algo["target_clipping"]:
+                bound = 1.0 / (self.lam[:, None] * (1.0 - discount))
+                next_v = torch.maximum(torch.minimum(next_v, bound), -bound)
+        q = self.critic(obs, actions)  # (K, E, N)
+        reward = losses.implied_reward(q, next_v[:, None], discount)
+        per_segment = reward.reshape(self.runs, self.critic.n_critics, 2, n_pairs, horizon)  # (K, E, 2, B, T)
+        logits = losses.preference_logits(per_segment[:, :, 0], per_segment[:, :, 1])  # (K, E, B)
+        preference_loss = losses.preference_loss(logits, batch.labels[:, None, :])
+        regulariser = losses.chi2_regulariser(reward, None, self.lam, algo["offline_weight"])
+        step(self.optimizers["critic"], preference_loss + regulariser)
+
+        # 2. Value: expectile of the (target) twin-critic minimum.
+        with torch.no_grad():
+            target_q = self.critic_target(obs, actions).min(dim=1).values  # (K, N)
+        value = self.value(obs)
+        value_loss = losses.mean_per_run(losses.expectile_loss(target_q - value, algo["expectile"]))
+        step(self.optimizers["value"], value_loss)
+
+        # 3. Policy: AWR with the freshly updated V.
+        with torch.no_grad():
+            advantage = target_q - self.value(obs)
+            weights = losses.awr_weights(advantage, algo["beta"], algo["max_weight"])
+        actor_loss = losses.mean_per_run(-weights * self.actor.log_prob(obs, actions))
+        step(self.optimizers["actor"], actor_loss)
+
+        self.soft_update(self.critic_target, self.critic)
+        return {
+            "loss_preference": preference_loss.detach(),
+            "loss_regulariser": regulariser.detach(),
+            "loss_value": value_loss.detach(),
+            "loss_actor": actor_loss.detach(),
+            "implied_reward": losses.mean_per_run(reward.detach()),
+        }

@@ -1,0 +1,93 @@
+"""Implicit Q-Learning on a reward signal, shared by the MR baseline and the controls.
+
+``IQL.transition_rewards`` says where the reward comes from; subclasses only change that:
+  - ``oracle_iql``: the ground-truth MetaWorld reward stored with the data (control);
+  - ``zero_reward_iql``: r ≡ 0 (control: how much do the preferences matter?);
+  - ``mr_iql`` (``ipl.algos.mr_iql``): a learned Markovian reward model r_θ(s, a).
+The IQL step follows the official ``_update_iql``: value, then actor (AWR with the pre-update V,
+cosine-annealed actor learning rate), then critic (MSE to r + γ·V(s′)).
+"""
+
+from __future__ import annotations
+
+import torch
+
+from ipl import losses
+from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, step
+from ipl.networks import Critic, ValueNet
+
+
+class IQL(Agent):
+    name = "iql"
+
+    def __init__(self, config, obs_dim, act_dim, seeds):
+        super().__init__(config, obs_dim, act_dim, seeds)
+        net, lr, algo = config["network"], config["optim"]["lr"], config["algo"]
+        self.critic = Critic(self.runs, obs_dim, act_dim, self.hidden, net["n_critics"])
+        self.critic.reset_parameters(self.generators(self.CRITIC_STREAM))
+        self.critic_target = frozen_copy(self.critic)
+        self.value = ValueNet(self.runs, obs_dim, self.hidden)
+        self.value.reset_parameters(self.generators(self.VALUE_STREAM))
+        self.optimizers = {
+            "value": make_adam(self.value.parameters(), lr),
+            "actor": make_adam(self.actor.parameters(), lr),
+            "critic": make_adam(self.critic.parameters(), lr),
+        }
+        if algo.get("actor_cosine", False):
+            total = config["schedule"]["steps"]
+            self.schedulers["actor"] = torch.optim.lr_scheduler.LambdaLR(
+                self.optimizers["actor"], lambda s: losses.cosine_lr_factor(s, total)
+            )
+
+    def transition_rewards(self, batch, step_index, obs, actions, true_rewards) -> tuple[torch.Tensor, dict]:
+        """Rewards (K, N) of the flattened window transitions, and any extra logs."""
+        raise NotImplementedError
+
+    def update(self, batch, step_index):
+        algo = self.config["algo"]
+        obs, actions, next_obs, true_rewards = (flatten_windows(x) for x in batch.transitions())
+        reward, logs = self.transition_rewards(batch, step_index, obs, actions, true_rewards)
+        reward = reward.detach()
+
+        with torch.no_grad():
+            target_q = self.critic_target(obs, actions).min(dim=1).values
+        value = self.value(obs)
+        value_loss = losses.mean_per_run(losses.expectile_loss(target_q - value, algo["expectile"]))
+        step(self.optimizers["value"], value_loss)
+
+        weights = losses.awr_weights(target_q - value.detach(), algo["beta"], algo["max_weight"])
+        actor_loss = losses.mean_per_run(-weights * self.actor.log_prob(obs, actions))
+        step(self.optimizers["actor"], actor_loss)
+        if "actor" in self.schedulers:
+            self.schedulers["actor"].step()
+
+        with torch.no_grad():
+            td_target = reward + algo["discount"] * self.value(next_obs)
+        q = self.critic(obs, actions)
+        critic_loss = losses.mean_per_run((q - td_target[:, None]).pow(2))
+        step(self.optimizers["critic"], critic_loss)
+
+        self.soft_update(self.critic_target, self.critic)
+        return {
+            **logs,
+            "loss_value": value_loss.detach(),
+            "loss_actor": actor_loss.detach(),
+            "loss_critic": critic_loss.detach(),
+            "reward": losses.mean_per_run(reward),
+        }
+
+
+class OracleIQL(IQL):
+    name = "oracle_iql"
+
+    def transition_rewards(self, batch, step_index, obs, actions, true_rewards):
+        if torch.isnan(true_rewards).any():
+            raise ValueError("oracle_iql needs ground-truth rewards, but this dataset has none (NaN)")
+        return true_rewards, {}
+
+
+class ZeroRewardIQL(IQL):
+    name = "zero_reward_iql"
+
+    def transition_rewards(self, batch, step_index, obs, actions, true_rewards):
+        return torch.zeros_like(true_rewards), {}

@@ -1,0 +1,150 @@
+"""Load per-run ``curve.csv`` files into one long table (one row per run x evaluation step)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+# Metadata every record must carry; together with the optional keys they identify a run.
+REQUIRED_RECORD_KEYS = ("experiment", "task", "method", "arch", "query_size", "seed", "path")
+OPTIONAL_RECORD_KEYS = ("lam", "reward_steps", "scale")
+METADATA_COLUMNS = tuple(k for k in REQUIRED_RECORD_KEYS if k != "path") + OPTIONAL_RECORD_KEYS
+
+REQUIRED_CURVE_COLUMNS = ("step", "success_rate")
+VALUE_COLUMNS = ("step", "success_rate", "episode_return")
+LOSS_PREFIX = "loss_"
+
+_STRING_COLUMNS = ("experiment", "task", "method", "arch", "scale")
+_NULLABLE_INT_COLUMNS = ("query_size", "seed", "reward_steps")
+
+
+class CurveError(ValueError):
+    """A curve file or run record is missing or malformed."""
+
+
+def _read_one_curve(path: Path) -> pd.DataFrame:
+    if not path.is_file():
+        raise CurveError(f"curve file not found: {path}")
+    try:
+        curve = pd.read_csv(path)
+    except pd.errors.EmptyDataError as exc:
+        raise CurveError(f"curve file is empty: {path}") from exc
+    missing = [c for c in REQUIRED_CURVE_COLUMNS if c not in curve.columns]
+    if missing:
+        raise CurveError(f"curve file {path} lacks required column(s) {missing}; has {list(curve.columns)}")
+    if curve.empty:
+        raise CurveError(f"curve file {path} has no evaluation rows")
+
+    steps = pd.to_numeric(curve["step"], errors="coerce")
+    if steps.isna().any() or (steps < 0).any() or not np.all(np.mod(steps, 1) == 0):
+        raise CurveError(f"curve file {path}: 'step' must hold non-negative integers")
+    if not steps.is_monotonic_increasing or steps.duplicated().any():
+        raise CurveError(f"curve file {path}: 'step' must be strictly increasing")
+    success = pd.to_numeric(curve["success_rate"], errors="coerce")
+    if success.isna().any() or (success < 0).any() or (success > 1).any():
+        raise CurveError(f"curve file {path}: 'success_rate' must be finite and within [0, 1]")
+
+    curve = curve.copy()
+    curve["step"] = steps.astype("int64")
+    curve["success_rate"] = success.astype(float)
+    if "episode_return" not in curve.columns:
+        curve["episode_return"] = np.nan
+    return curve
+
+
+def _ordered_columns(columns: Iterable[str], extra_metadata: list[str]) -> list[str]:
+    columns = list(dict.fromkeys(columns))
+    losses = sorted(c for c in columns if c.startswith(LOSS_PREFIX))
+    known = set(METADATA_COLUMNS) | set(extra_metadata) | set(VALUE_COLUMNS) | set(losses)
+    others = sorted(c for c in columns if c not in known)
+    return list(METADATA_COLUMNS) + extra_metadata + list(VALUE_COLUMNS) + losses + others
+
+
+def _normalise_dtypes(df: pd.DataFrame) -> pd.DataFrame:
+    for col in _STRING_COLUMNS:
+        if col in df.columns:
+            df[col] = df[col].astype("string")
+    for col in _NULLABLE_INT_COLUMNS:
+        if col in df.columns:
+            df[col] = pd.to_numeric(df[col]).astype("Int64")
+    if "lam" in df.columns:
+        df["lam"] = pd.to_numeric(df["lam"]).astype(float)
+    if "step" in df.columns:
+        df["step"] = df["step"].astype("int64")
+    return df
+
+
+def load_curves(records: list[Mapping]) -> pd.DataFrame:
+    """Stack the curves of ``records`` into long format.
+
+    Each record holds the run metadata (``REQUIRED_RECORD_KEYS``, optionally ``lam``,
+    ``reward_steps``, ``scale`` and any further keys) plus ``path`` to its curve.csv.
+    The result has one row per run x evaluation step: metadata columns, then ``step``,
+    ``success_rate``, ``episode_return``, the ``loss_*`` columns (NaN where a method does
+    not log that loss) and any other curve columns. ``path`` itself is not kept, so the
+    table does not depend on where the runs live.
+    """
+    extra_metadata: list[str] = []
+    frames = []
+    seen_runs: dict[tuple, str] = {}
+    for index, record in enumerate(records):
+        missing = [k for k in REQUIRED_RECORD_KEYS if k not in record]
+        if missing:
+            raise CurveError(f"run record #{index} lacks key(s) {missing}: {dict(record)}")
+        path = Path(record["path"])
+        curve = _read_one_curve(path)
+        metadata = {k: v for k, v in record.items() if k != "path"}
+        clash = [k for k in metadata if k in curve.columns]
+        if clash:
+            raise CurveError(f"curve file {path} has column(s) {clash} that clash with run metadata")
+        for key in metadata:
+            if key not in METADATA_COLUMNS and key not in extra_metadata:
+                extra_metadata.append(key)
+
+        run_key = tuple(sorted((k, repr(v)) for k, v in metadata.items()))
+        if run_key in seen_runs:
+            raise CurveError(f"runs {seen_runs[run_key]} and {path} have identical metadata {metadata}")
+        seen_runs[run_key] = str(path)
+
+        for key in METADATA_COLUMNS:
+            metadata.setdefault(key, None)
+        frames.append(curve.assign(**metadata))
+
+    if not frames:
+        return _normalise_dtypes(pd.DataFrame(columns=_ordered_columns([], [])))
+    long = pd.concat(frames, ignore_index=True, sort=False)
+    long = long[_ordered_columns(long.columns, extra_metadata)]
+    return _normalise_dtypes(long)
+
+
+def read_long_csv(path: str | os.PathLike) -> pd.DataFrame:
+    """Read a table written by :func:`write_long_csv` back with the same column types."""
+    return _normalise_dtypes(pd.read_csv(path))
+
+
+def atomic_write_csv(df: pd.DataFrame, path: str | os.PathLike) -> Path:
+    """Write ``df`` as CSV via a temporary file in the target folder, so readers never see half a file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", newline="") as stream:
+            df.to_csv(stream, index=False)
+        # mkstemp creates 0600 files; published tables should be world-readable.
+        os.chmod(tmp_name, 0o644)
+        os.replace(tmp_name, path)
+    except BaseException:
+        if os.path.exists(tmp_name):
+            os.unlink(tmp_name)
+        raise
+    return path
+
+
+def write_long_csv(df: pd.DataFrame, path: str | os.PathLike) -> Path:
+    """Write the long curve table atomically (temp file + ``os.replace``)."""
+    return atomic_write_csv(df, path)

@@ -1,0 +1,377 @@
+"""Figures: learning curves with a mean ± 1 std band across seeds, drawn like the official plotter.
+
+The band comes from seaborn's ``lineplot(errorbar="sd")``, which the official plotter uses; seaborn
+takes the std of a pandas Series, i.e. ``ddof=1``. The tables use ``ddof=0`` (the official printed
+summary), so a table's std is a factor sqrt((n-1)/n) smaller than the band's half-width.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless workers; must precede pyplot
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import seaborn as sns  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
+
+PNG_DPI = 150
+PANEL_SIZE = (3.0, 2.2)  # inches, close to the official plotter's 3x2 default
+
+METHOD_LABELS = {
+    "ipl_iql": "IPL",
+    "ipl_awac": "IPL (AWAC)",
+    "mr_iql": "MR",
+    "oracle_iql": "Oracle IQL",
+    "zero_reward_iql": "Zero-reward IQL",
+}
+_METHOD_ORDER = list(METHOD_LABELS)
+
+
+# --------------------------------------------------------------------------------------------
+# Helpers
+
+
+def _style():
+    """Context for one figure: seaborn "paper" context with serif fonts, as in the official plotter."""
+    return plt.rc_context(
+        {
+            **sns.plotting_context("paper"),
+            **sns.axes_style("darkgrid"),
+            "font.family": "serif",
+            "pdf.fonttype": 42,  # embed TrueType so text stays selectable
+        }
+    )
+
+
+def _save(fig, out_png, out_pdf) -> tuple[Path, Path]:
+    """Save PNG and PDF via temp files in the destination folders, then ``os.replace``."""
+    out_png = Path(out_png)
+    out_pdf = Path(out_pdf) if out_pdf is not None else out_png.with_suffix(".pdf")
+    for target, fmt, extra in (
+        (out_png, "png", {"dpi": PNG_DPI}),
+        # No creation date, so re-rendering the same data gives the same bytes.
+        (out_pdf, "pdf", {"metadata": {"CreationDate": None}}),
+    ):
+        target.parent.mkdir(parents=True, exist_ok=True)
+        handle, tmp_name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=f".{fmt}")
+        os.close(handle)
+        try:
+            fig.savefig(tmp_name, format=fmt, bbox_inches="tight", **extra)
+            os.chmod(tmp_name, 0o644)  # mkstemp files are 0600; figures are published
+            os.replace(tmp_name, target)
+        except BaseException:
+            if os.path.exists(tmp_name):
+                os.unlink(tmp_name)
+            raise
+    return out_png, out_pdf
+
+
+def _select(df: pd.DataFrame, experiment: str, scale: str | None) -> tuple[pd.DataFrame, str]:
+    if "experiment" in df.columns:
+        df = df[df["experiment"] == experiment]
+    if df.empty:
+        raise ValueError(f"no runs of experiment {experiment!r} to plot")
+    if "scale" not in df.columns:
+        return df, "unknown"
+    if scale is not None:
+        df = df[df["scale"] == scale]
+        if df.empty:
+            raise ValueError(f"no runs of experiment {experiment!r} at scale {scale!r}")
+        return df, scale
+    scales = sorted(str(s) for s in df["scale"].dropna().unique())
+    if len(scales) > 1:
+        raise ValueError(f"experiment {experiment!r} has runs at several scales {scales}; pass scale=")
+    return df, scales[0] if scales else "unknown"
+
+
+def short_task(task: str) -> str:
+    """"drawer-open-v3" -> "drawer-open" (the version suffix only clutters titles)."""
+    return re.sub(r"-v\d+$", "", str(task))
+
+
+def dataset_title(task, query_size) -> str:
+    if pd.isna(query_size):
+        return short_task(task)
+    return f"{short_task(task)} · {int(query_size)} queries"
+
+
+def _method_key(method: str) -> tuple:
+    return (_METHOD_ORDER.index(method) if method in _METHOD_ORDER else len(_METHOD_ORDER), method)
+
+
+def _method_hue(df: pd.DataFrame) -> pd.Series:
+    """Legend label per row; the arch is added only when one figure shows several archs."""
+    labels = df["method"].map(lambda m: METHOD_LABELS.get(m, m)).astype(str)
+    if "arch" in df.columns and df["arch"].nunique(dropna=True) > 1:
+        labels = labels + " (" + df["arch"].astype(str) + ")"
+    return labels
+
+
+def _palette(labels: Sequence[str]) -> dict[str, tuple]:
+    colours = sns.color_palette("colorblind", n_colors=max(len(labels), 1))
+    return dict(zip(labels, colours))
+
+
+def _step_formatter(max_step: float) -> FuncFormatter:
+    if max_step >= 10_000:
+        return FuncFormatter(lambda x, _pos: f"{x / 1000:g}k")
+    return FuncFormatter(lambda x, _pos: f"{x:g}")
+
+
+def _draw_curves(ax, cell: pd.DataFrame, hue_order: Sequence[str], palette: dict) -> None:
+    """Seed-mean line with a ±1 std band per hue value; markers when there is a single step."""
+    single_step = cell["step"].nunique() == 1
+    sns.lineplot(
+        data=cell,
+        x="step",
+        y="success_pct",
+        hue="hue",
+        hue_order=[h for h in hue_order if h in set(cell["hue"])],
+        palette=palette,
+        estimator="mean",
+        errorbar="sd",
+        marker="o" if single_step else None,
+        ax=ax,
+        legend=False,
+    )
+
+
+def _format_axes(ax, max_step: float, title: str | None) -> None:
+    ax.set_ylim(-3, 103)
+    ax.xaxis.set_major_formatter(_step_formatter(max_step))
+    ax.set_xlabel("")
+    ax.set_ylabel("")
+    if title:
+        ax.set_title(title)
+
+
+def _legend_handles(hue_order: Sequence[str], palette: dict) -> list[Line2D]:
+    return [Line2D([0], [0], color=palette[h], lw=2, label=h) for h in hue_order]
+
+
+def _empty_panel(ax, text: str) -> None:
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.4")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def _with_plot_columns(df: pd.DataFrame) -> pd.DataFrame:
+    df = df.copy()
+    df["success_pct"] = df["success_rate"].astype(float) * 100.0
+    df["step"] = df["step"].astype(float)
+    return df
+
+
+def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf) -> tuple[Path, Path]:
+    """Panels: tasks (rows) x query sizes (columns), one line per method; one shared legend."""
+    df = _with_plot_columns(df)
+    df["hue"] = _method_hue(df)
+    methods = sorted(df["method"].unique(), key=_method_key)
+    hue_order = list(dict.fromkeys(h for m in methods for h in sorted(df.loc[df["method"] == m, "hue"].unique())))
+    palette = _palette(hue_order)
+
+    tasks = sorted(df["task"].unique())
+    sizes = sorted(df["query_size"].unique(), key=lambda q: (pd.isna(q), q if not pd.isna(q) else 0))
+    max_step = float(df["step"].max())
+    with _style():
+        fig, axes = plt.subplots(
+            len(tasks),
+            len(sizes),
+            figsize=(PANEL_SIZE[0] * len(sizes), PANEL_SIZE[1] * len(tasks)),
+            squeeze=False,
+            sharex=True,
+            sharey=True,
+        )
+        try:
+            for row, task in enumerate(tasks):
+                for col, size in enumerate(sizes):
+                    ax = axes[row, col]
+                    size_mask = df["query_size"].isna() if pd.isna(size) else df["query_size"] == size
+                    cell = df[(df["task"] == task) & size_mask]
+                    _format_axes(ax, max_step, dataset_title(task, size))
+                    if cell.empty:
+                        _empty_panel(ax, "no runs")
+                    else:
+                        _draw_curves(ax, cell, hue_order, palette)
+            fig.supxlabel("Gradient steps")
+            fig.supylabel("Success rate (%)")
+            fig.suptitle(suptitle)
+            fig.tight_layout()
+            fig.legend(
+                handles=_legend_handles(hue_order, palette),
+                loc="upper center",
+                bbox_to_anchor=(0.5, 0.0),
+                ncol=max(len(hue_order), 1),
+                frameon=False,
+            )
+            return _save(fig, out_png, out_pdf)
+        finally:
+            plt.close(fig)
+
+
+# --------------------------------------------------------------------------------------------
+# Figures
+
+
+def figure5(
+    df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None, experiment: str = "table2"
+) -> tuple[Path, Path]:
+    """Data-scaling learning curves (paper Fig. 5): tasks x query sizes, one line per method."""
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    title = f"MetaWorld data scaling: success rate, mean ± 1 std over seeds (scale: {resolved_scale})"
+    return _curve_grid(data, title, out_png, out_pdf)
+
+
+def controls_figure(
+    df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None, experiment: str = "controls"
+) -> tuple[Path, Path]:
+    """Learning curves of the control runs, laid out like :func:`figure5`."""
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    title = f"Controls: success rate, mean ± 1 std over seeds (scale: {resolved_scale})"
+    return _curve_grid(data, title, out_png, out_pdf)
+
+
+def _format_param(param: str, value) -> str:
+    if param == "lam":
+        return f"λ = {float(value):g}"
+    if param == "reward_steps":
+        value = int(value)
+        return f"{value // 1000}k steps" if value >= 1000 and value % 1000 == 0 else f"{value} steps"
+    return f"{param} = {value}"
+
+
+FIGURE6_ROWS = (
+    ("fig6_lambda", "lam", "IPL: λ"),
+    ("fig6_reward_steps", "reward_steps", "MR: reward steps"),
+)
+
+
+def figure6(df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None) -> tuple[Path, Path]:
+    """Ablations (paper Fig. 6): top row IPL's λ, bottom row MR's reward steps.
+
+    One column per (task, query size) dataset present in either ablation, so new datasets add
+    columns without code changes. A row with no runs for a dataset shows an empty panel.
+    """
+    parts = []
+    for experiment, param, _label in FIGURE6_ROWS:
+        if "experiment" in df_curves.columns and (df_curves["experiment"] == experiment).any():
+            data, _ = _select(df_curves, experiment, scale)
+            parts.append(data.assign(_row=experiment))
+    if not parts:
+        raise ValueError("no fig6_lambda or fig6_reward_steps runs to plot")
+    df = _with_plot_columns(pd.concat(parts, ignore_index=True))
+    scales = sorted(str(s) for s in df["scale"].dropna().unique()) if "scale" in df.columns else []
+    if len(scales) > 1:
+        raise ValueError(f"figure 6 runs span several scales {scales}; pass scale=")
+    resolved_scale = scale or (scales[0] if scales else "unknown")
+
+    datasets = sorted(
+        {(t, q) for t, q in zip(df["task"], df["query_size"])},
+        key=lambda tq: (tq[0], pd.isna(tq[1]), tq[1] if not pd.isna(tq[1]) else 0),
+    )
+    max_step = float(df["step"].max())
+    with _style():
+        fig, axes = plt.subplots(
+            len(FIGURE6_ROWS),
+            len(datasets),
+            figsize=(PANEL_SIZE[0] * len(datasets) + 1.4, PANEL_SIZE[1] * len(FIGURE6_ROWS)),
+            squeeze=False,
+            sharey=True,
+        )
+        try:
+            for row, (experiment, param, row_label) in enumerate(FIGURE6_ROWS):
+                rows = df[df["_row"] == experiment].copy()
+                if not rows.empty:
+                    several_methods = rows["method"].nunique() > 1
+                    rows["hue"] = [
+                        (f"{METHOD_LABELS.get(m, m)} " if several_methods else "") + _format_param(param, v)
+                        for m, v in zip(rows["method"], rows[param])
+                    ]
+                    ordered = rows.sort_values([param, "method"])
+                    hue_order = list(dict.fromkeys(ordered["hue"]))
+                else:
+                    hue_order = []
+                palette = dict(zip(hue_order, sns.color_palette("viridis", n_colors=max(len(hue_order), 1))))
+                for col, (task, size) in enumerate(datasets):
+                    ax = axes[row, col]
+                    size_mask = rows["query_size"].isna() if pd.isna(size) else rows["query_size"] == size
+                    cell = rows[(rows["task"] == task) & size_mask] if not rows.empty else rows
+                    _format_axes(ax, max_step, dataset_title(task, size) if row == 0 else None)
+                    if cell.empty:
+                        _empty_panel(ax, "no runs")
+                    else:
+                        _draw_curves(ax, cell, hue_order, palette)
+                    if col == 0:
+                        ax.set_ylabel(f"{row_label}\nSuccess rate (%)")
+                if hue_order:
+                    axes[row, -1].legend(
+                        handles=_legend_handles(hue_order, palette),
+                        loc="center left",
+                        bbox_to_anchor=(1.02, 0.5),
+                        frameon=False,
+                    )
+            fig.supxlabel("Gradient steps")
+            fig.suptitle(f"Ablations: mean ± 1 std over seeds (scale: {resolved_scale})")
+            fig.tight_layout()
+            return _save(fig, out_png, out_pdf)
+        finally:
+            plt.close(fig)
+
+
+def table6_figure(table: pd.DataFrame, out_png, out_pdf=None) -> tuple[Path, Path]:
+    """Table 6 at a glance: per task, ours (filled, ± seed std) beside the paper (hollow, ± std)."""
+    tasks = list(dict.fromkeys(table["task"]))
+    cells = list(dict.fromkeys(zip(table["method"], table["arch"])))
+    sizes = sorted(int(q) for q in table["query_size"].dropna().unique())
+    labels = [f"{METHOD_LABELS.get(m, m)} ({a})" for m, a in cells]
+    palette = _palette(labels)
+    offsets = np.linspace(-0.3, 0.3, num=max(2 * len(cells), 1))
+    with _style():
+        fig, axes = plt.subplots(
+            1, max(len(tasks), 1), figsize=(PANEL_SIZE[0] * max(len(tasks), 1), PANEL_SIZE[1] + 0.6),
+            squeeze=False, sharey=True,
+        )
+        try:
+            for col, task in enumerate(tasks):
+                ax = axes[0, col]
+                for index, ((method, arch), label) in enumerate(zip(cells, labels)):
+                    rows = table[(table["task"] == task) & (table["method"] == method) & (table["arch"] == arch)]
+                    x = np.array([sizes.index(int(q)) for q in rows["query_size"]], dtype=float)
+                    for shift, mean_col, std_col, face in (
+                        (offsets[2 * index], "paper_stat_mean", "paper_stat_std", palette[label]),
+                        (offsets[min(2 * index + 1, len(offsets) - 1)], "paper_mean", "paper_std", "none"),
+                    ):
+                        means = rows[mean_col].astype(float).to_numpy()
+                        stds = rows[std_col].astype(float).fillna(0).to_numpy()
+                        shown = ~np.isnan(means)
+                        ax.errorbar(
+                            x[shown] + shift, means[shown], yerr=stds[shown], fmt="o", color=palette[label],
+                            markerfacecolor=face, capsize=2, lw=1,
+                        )
+                ax.set_xticks(range(len(sizes)), [str(s) for s in sizes])
+                ax.set_ylim(-3, 103)
+                ax.set_title(short_task(task))
+                ax.set_xlabel("Preference queries")
+            axes[0, 0].set_ylabel("Success rate (%)")
+            handles = _legend_handles(labels, palette) + [
+                Line2D([0], [0], marker="o", color="0.3", lw=0, label="ours"),
+                Line2D([0], [0], marker="o", color="0.3", markerfacecolor="none", lw=0, label="paper"),
+            ]
+            scales = sorted(str(s) for s in table["scale"].dropna().unique()) if "scale" in table else []
+            fig.suptitle(f"Table 6: parameter efficiency (scale: {', '.join(scales) or 'unknown'})")
+            fig.tight_layout()
+            fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=len(handles),
+                       frameon=False)
+            return _save(fig, out_png, out_pdf)
+        finally:
+            plt.close(fig)

@@ -1,0 +1,381 @@
+"""Result tables (ours beside the paper's numbers) and hyperparameter tables rendered from configs."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .curves import atomic_write_csv
+from .stats import CELL_STAT_COLUMNS, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, cell_table
+
+PAPER_RESULTS_CSV = Path(__file__).resolve().parents[2] / "workflow" / "resources" / "paper_results.csv"
+PAPER_COLUMNS = ("table", "task", "method", "arch", "query_size", "mean", "std", "source")
+
+CELL_KEYS = ["task", "method", "arch", "query_size"]
+ABLATION_EXPERIMENTS = {"lam": "fig6_lambda", "reward_steps": "fig6_reward_steps"}
+
+AGREES, DIFFERS, NO_PAPER_VALUE, NO_RUNS = "agrees", "differs", "no paper value", "no runs"
+# Float slack so that a difference exactly equal to the paper std counts as "within".
+_TOLERANCE = 1e-9
+
+
+def write_csv_atomic(df: pd.DataFrame, path: str | os.PathLike) -> Path:
+    """Write a table as CSV atomically (temp file in the same folder + ``os.replace``)."""
+    return atomic_write_csv(df, path)
+
+
+# --------------------------------------------------------------------------------------------
+# Paper numbers
+
+
+def load_paper_results(paper_csv: str | os.PathLike | pd.DataFrame = PAPER_RESULTS_CSV) -> pd.DataFrame:
+    """Read ``paper_results.csv``; empty mean/std cells become NaN (no number available)."""
+    paper = paper_csv.copy() if isinstance(paper_csv, pd.DataFrame) else pd.read_csv(paper_csv)
+    missing = [c for c in PAPER_COLUMNS if c not in paper.columns]
+    if missing:
+        raise ValueError(f"paper results lack column(s) {missing}")
+    for col in ("table", "task", "method", "arch", "source"):
+        paper[col] = paper[col].astype(object).where(paper[col].notna(), "")
+        paper[col] = paper[col].astype(str)
+    paper["query_size"] = pd.to_numeric(paper["query_size"]).astype("Int64")
+    for col in ("mean", "std"):
+        paper[col] = pd.to_numeric(paper[col], errors="raise").astype(float)
+    duplicated = paper.duplicated(subset=["table"] + CELL_KEYS)
+    if duplicated.any():
+        raise ValueError(f"paper results repeat cell(s):\n{paper.loc[duplicated, ['table'] + CELL_KEYS]}")
+    return paper
+
+
+def verdict(paper_mean: float, paper_std: float, ours_mean: float, ci_low: float, ci_high: float) -> str:
+    """Compare one cell: "agrees" if the paper mean is inside our IQM CI or within one paper std of our mean."""
+    if _missing(paper_mean):
+        return NO_PAPER_VALUE
+    if _missing(ours_mean):
+        return NO_RUNS
+    inside_ci = (
+        not _missing(ci_low)
+        and not _missing(ci_high)
+        and ci_low - _TOLERANCE <= paper_mean <= ci_high + _TOLERANCE
+    )
+    within_std = not _missing(paper_std) and abs(ours_mean - paper_mean) <= paper_std + _TOLERANCE
+    return AGREES if inside_ci or within_std else DIFFERS
+
+
+def _missing(value) -> bool:
+    return value is None or value is pd.NA or (isinstance(value, float) and math.isnan(value))
+
+
+# --------------------------------------------------------------------------------------------
+# Result tables
+
+
+def _select(df: pd.DataFrame, experiment: str | None, scale: str | None) -> tuple[pd.DataFrame, object]:
+    """Rows of one experiment and one scale, plus that scale (NA if unknown)."""
+    if experiment is not None and "experiment" in df.columns:
+        df = df[df["experiment"] == experiment]
+    if "scale" not in df.columns:
+        return df, pd.NA
+    if scale is not None:
+        df = df[df["scale"] == scale]
+        return df, scale
+    scales = sorted(str(s) for s in df["scale"].dropna().unique())
+    if len(scales) > 1:
+        raise ValueError(f"experiment {experiment!r} has runs at several scales {scales}; pass scale=")
+    return df, scales[0] if scales else pd.NA
+
+
+def _normalise_keys(df: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
+    """Plain str / nullable int keys so data and paper frames merge without dtype mismatches."""
+    df = df.copy()
+    for key in keys:
+        if key in ("query_size", "reward_steps", "seed"):
+            df[key] = pd.to_numeric(df[key]).astype("Int64")
+        elif key == "lam":
+            df[key] = pd.to_numeric(df[key]).astype(float)
+        else:
+            df[key] = df[key].astype(object).where(df[key].notna(), None)
+    return df
+
+
+def _statistics(
+    df: pd.DataFrame, keys: Sequence[str], scale, n_resamples: int, seed: int
+) -> pd.DataFrame:
+    keys = list(keys)
+    if df.empty:
+        table = pd.DataFrame(columns=keys + list(CELL_STAT_COLUMNS))
+    else:
+        table = cell_table(_normalise_keys(df, keys), keys, n_resamples=n_resamples, seed=seed)
+    table = _normalise_keys(table, keys)
+    table.insert(len(keys), "scale", scale)
+    return table
+
+
+def _compare_with_paper(
+    df_curves: pd.DataFrame,
+    paper_csv,
+    table_name: str,
+    experiment: str,
+    scale: str | None,
+    n_resamples: int,
+    seed: int,
+) -> pd.DataFrame:
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    ours = _statistics(data, CELL_KEYS, resolved_scale, n_resamples, seed)
+
+    paper = load_paper_results(paper_csv)
+    paper = paper[paper["table"] == table_name]
+    paper = _normalise_keys(paper, CELL_KEYS)[CELL_KEYS + ["mean", "std", "source"]]
+    paper = paper.rename(columns={"mean": "paper_mean", "std": "paper_std", "source": "paper_source"})
+    paper["_paper_order"] = np.arange(len(paper))
+
+    merged = paper.merge(ours, on=CELL_KEYS, how="outer")
+    # Paper grid first in its own order, then any cells we ran that the paper grid lacks.
+    merged = merged.sort_values(["_paper_order"] + CELL_KEYS, na_position="last", kind="stable")
+    merged = merged.drop(columns="_paper_order").reset_index(drop=True)
+
+    merged["scale"] = resolved_scale
+    merged["n_seeds"] = merged["n_seeds"].fillna(0).astype("Int64")
+    merged["paper_source"] = merged["paper_source"].fillna("")
+    merged["diff"] = merged["paper_stat_mean"].astype(float) - merged["paper_mean"].astype(float)
+    merged["verdict"] = [
+        verdict(row.paper_mean, row.paper_std, row.paper_stat_mean, row.iqm_ci_low, row.iqm_ci_high)
+        for row in merged.itertuples()
+    ]
+    columns = CELL_KEYS + ["scale"] + list(CELL_STAT_COLUMNS)
+    columns += ["paper_mean", "paper_std", "paper_source", "diff", "verdict"]
+    return merged[columns]
+
+
+def table6(
+    df_curves: pd.DataFrame,
+    paper_csv=PAPER_RESULTS_CSV,
+    scale: str | None = None,
+    experiment: str = "table6",
+    n_resamples: int = DEFAULT_N_RESAMPLES,
+    seed: int = DEFAULT_BOOTSTRAP_SEED,
+) -> pd.DataFrame:
+    """Parameter-efficiency grid (appendix Table 6): 48 cells, ours beside the paper's mean ± std.
+
+    Cells of the paper grid without runs get ``n_seeds`` 0 and verdict "no runs"; runs outside the
+    grid are appended with verdict "no paper value".
+    """
+    return _compare_with_paper(df_curves, paper_csv, "table6", experiment, scale, n_resamples, seed)
+
+
+def table2(
+    df_curves: pd.DataFrame,
+    paper_csv=PAPER_RESULTS_CSV,
+    scale: str | None = None,
+    experiment: str = "table2",
+    n_resamples: int = DEFAULT_N_RESAMPLES,
+    seed: int = DEFAULT_BOOTSTRAP_SEED,
+) -> pd.DataFrame:
+    """Data-scaling grid (main-text Table 2): 40 cells; the paper's numbers are not available."""
+    return _compare_with_paper(df_curves, paper_csv, "table2", experiment, scale, n_resamples, seed)
+
+
+def controls_table(
+    df_curves: pd.DataFrame,
+    scale: str | None = None,
+    experiment: str = "controls",
+    n_resamples: int = DEFAULT_N_RESAMPLES,
+    seed: int = DEFAULT_BOOTSTRAP_SEED,
+) -> pd.DataFrame:
+    """Statistics of the control runs (e.g. oracle and zero-reward IQL), one row per cell."""
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    return _statistics(data, CELL_KEYS, resolved_scale, n_resamples, seed)
+
+
+def ablation_table(
+    df_curves: pd.DataFrame,
+    param: str,
+    scale: str | None = None,
+    experiment: str | None = None,
+    n_resamples: int = DEFAULT_N_RESAMPLES,
+    seed: int = DEFAULT_BOOTSTRAP_SEED,
+) -> pd.DataFrame:
+    """Sensitivity to ``param`` ("lam" or "reward_steps"): one row per cell and parameter value."""
+    if experiment is None:
+        if param not in ABLATION_EXPERIMENTS:
+            raise ValueError(f"no default experiment for param {param!r}; pass experiment=")
+        experiment = ABLATION_EXPERIMENTS[param]
+    if param not in df_curves.columns:
+        raise ValueError(f"curves have no column {param!r}")
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    return _statistics(data, CELL_KEYS + [param], resolved_scale, n_resamples, seed)
+
+
+# --------------------------------------------------------------------------------------------
+# Hyperparameter tables (appendix Tables 4 and 5)
+
+# Paper wording for known config keys; their order here is the row order of Tables 4/5.
+HYPERPARAMETER_LABELS = {
+    "network.hidden": "Q, V, π Arch",
+    "optim.lr": "Learning Rate",
+    "optim.optimizer": "Optimizer",
+    "algo.beta": "β",
+    "algo.expectile": "τ",
+    "data.offline_batch": "D_o Batch Size",
+    "data.batch_pairs": "D_p Batch Size",
+    "schedule.steps": "Training Steps",
+    "data.segment_length": "k",
+    "data.window": "Subsample s",
+    "algo.discount": "γ",
+    "reward.hidden": "r_θ Arch",
+    "reward.lr": "r_θ LR",
+    "reward.optimizer": "r_θ Optimizer",
+    "algo.reward_steps": "r_θ Steps",
+    "algo.lam": "λ",
+}
+_ARCH_LEAVES = ("hidden", "hidden_layers")
+_CONFIG_META_KEYS = ("name", "source", "common", "methods")
+MISSING_VALUE = "—"
+
+
+def flatten_config(config: Mapping, prefix: str = "") -> dict[str, object]:
+    """Nested dict -> {dotted.key: leaf}; lists are leaves, empty dicts are kept as leaves."""
+    flat: dict[str, object] = {}
+    for key, value in config.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, Mapping) and value:
+            flat.update(flatten_config(value, dotted + "."))
+        else:
+            flat[dotted] = value
+    return flat
+
+
+def _format_steps(value: int) -> str:
+    if value >= 1_000_000 and value % 1_000_000 == 0:
+        return f"{value // 1_000_000} Mil"
+    if value >= 1_000 and value % 1_000 == 0:
+        return f"{value // 1_000}k"
+    return str(value)
+
+
+def _format_scalar(value) -> str:
+    if value is None:
+        return "None"
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        # Positional (not 3e-04) and shortest round-trip digits, like the paper's "0.0003".
+        return np.format_float_positional(float(value), trim="0")
+    return str(value)
+
+
+def format_hyperparameter(key: str, value) -> str:
+    """Render one value in the paper's style: ``[256]*3`` -> "3x 256d", 200000 steps -> "200k"."""
+    leaf = key.rsplit(".", 1)[-1]
+    if isinstance(value, (list, tuple)):
+        if leaf in _ARCH_LEAVES and value and all(isinstance(v, (int, np.integer)) for v in value):
+            if len(set(value)) == 1:
+                return f"{len(value)}x {value[0]}d"
+            return ", ".join(f"{v}d" for v in value)
+        return ", ".join(format_hyperparameter(key, v) for v in value)
+    if leaf.endswith("steps") and isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        return _format_steps(int(value))
+    if isinstance(value, Mapping):
+        return "{}" if not value else str(dict(value))
+    return _format_scalar(value)
+
+
+def _deep_merge(base: Mapping, override: Mapping) -> dict:
+    merged = dict(base)
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = _deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def _ordered_keys(keys: Sequence[str]) -> list[str]:
+    known = [k for k in HYPERPARAMETER_LABELS if k in keys]
+    return known + [k for k in keys if k not in HYPERPARAMETER_LABELS]
+
+
+def _table_from_columns(flat_columns: dict[str, dict[str, object]], common_keys: set[str]) -> pd.DataFrame:
+    all_keys = list(dict.fromkeys(k for flat in flat_columns.values() for k in flat))
+    rows = []
+    for key in _ordered_keys(all_keys):
+        holders = [name for name, flat in flat_columns.items() if key in flat]
+        row = {
+            "parameter": key,
+            "label": HYPERPARAMETER_LABELS.get(key, key),
+            "section": "common" if key in common_keys else "+".join(holders),
+        }
+        for name, flat in flat_columns.items():
+            row[name] = format_hyperparameter(key, flat[key]) if key in flat else MISSING_VALUE
+        rows.append(row)
+    return pd.DataFrame(rows, columns=["parameter", "label", "section", *flat_columns])
+
+
+def _method_columns(hparams: Mapping, columns) -> dict[str, str]:
+    methods = list((hparams.get("methods") or {}).keys())
+    if columns is None:
+        return {m: m for m in methods}
+    chosen = dict(columns) if isinstance(columns, Mapping) else {m: m for m in columns}
+    unknown = [m for m in chosen if m not in methods]
+    if unknown:
+        raise ValueError(f"hyperparameter config has no method(s) {unknown}; it has {methods}")
+    return chosen
+
+
+def hyperparameter_table(hparams: Mapping, columns: Sequence[str] | Mapping[str, str] | None = None) -> pd.DataFrame:
+    """Render a hyperparameter config as a paper-style table (appendix Tables 4/5).
+
+    ``hparams`` is ``{"name", "source", "common": {...}, "methods": {method: {...}}}``; each method's
+    values are ``common`` deep-merged with its own section. Rows are dotted parameter keys with a
+    paper label (unknown keys keep their dotted name) and a ``section`` ("common" or the methods
+    that set the key); one value column per method. ``columns`` picks and orders methods, or maps
+    method -> column header. ``name``, ``source`` and other top-level keys go to ``attrs``.
+    """
+    common = hparams.get("common") or {}
+    methods = hparams.get("methods") or {}
+    chosen = _method_columns(hparams, columns)
+    if chosen:
+        flat_columns = {
+            header: flatten_config(_deep_merge(common, methods[method] or {})) for method, header in chosen.items()
+        }
+    else:
+        flat_columns = {"value": flatten_config(common)}
+    table = _table_from_columns(flat_columns, set(flatten_config(common)))
+    _attach_attrs(table, hparams)
+    return table
+
+
+def hyperparameter_table_by_benchmark(configs: Mapping[str, Mapping], method: str) -> pd.DataFrame:
+    """One value column per benchmark (e.g. Table 4's Locomotion / Robomimic) for one ``method``.
+
+    ``configs`` maps a column header to a hyperparameter config in the format of
+    :func:`hyperparameter_table`. A key is "common" if every benchmark's common section has it.
+    """
+    flat_columns = {}
+    common_sets = []
+    for header, config in configs.items():
+        methods = config.get("methods") or {}
+        if method not in methods:
+            raise ValueError(f"config for {header!r} has no method {method!r}; it has {list(methods)}")
+        common = config.get("common") or {}
+        flat_columns[header] = flatten_config(_deep_merge(common, methods[method] or {}))
+        common_sets.append(set(flatten_config(common)))
+    common_keys = set.intersection(*common_sets) if common_sets else set()
+    table = _table_from_columns(flat_columns, common_keys)
+    table.attrs["method"] = method
+    table.attrs["sources"] = {header: config.get("source") for header, config in configs.items()}
+    return table
+
+
+def _attach_attrs(table: pd.DataFrame, hparams: Mapping) -> None:
+    table.attrs["name"] = hparams.get("name")
+    table.attrs["source"] = hparams.get("source")
+    extra = {k: v for k, v in hparams.items() if k not in _CONFIG_META_KEYS}
+    if extra:
+        table.attrs["extra"] = extra

@@ -1,0 +1,112 @@
+"""Command line: ``python -m ipl <command>`` (also installed as ``ipl``).
+
+  make-data   generate a MetaWorld dataset (rollouts + preference pool) per the paper's Appendix C
+  check-data  load a dataset file with every check, print a summary
+  config      print the resolved run config (what ``train`` would run)
+  train       train one run (or several as one ensemble) into run folders; resumes from a checkpoint
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+
+def _add_run_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--hparams", default="metaworld", help="hyperparameter file: a name in ipl/configs or a path")
+    p.add_argument("--method", required=True)
+    p.add_argument("--variant", default="paper", help="'paper' (default) or a variant of the file, e.g. 'official'")
+    p.add_argument("--task", required=True, help="MetaWorld v3 task, e.g. drawer-open-v3")
+    p.add_argument("--dataset", required=True, help="dataset file made by make-data")
+    p.add_argument("--seed", type=int, nargs="+", default=[1], help="one seed, or several to train as one ensemble")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config value, e.g. --set algo.lam=2 --set network.hidden=[64,64]")
+
+
+def _run_configs(args) -> list[dict]:
+    from ipl.config import build_run_config, parse_overrides
+
+    overrides = parse_overrides(args.overrides)
+    return [
+        build_run_config(args.hparams, args.method, task=args.task, dataset=args.dataset, seed=seed,
+                         variant=args.variant, overrides=overrides)
+        for seed in args.seed
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="ipl", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("make-data", help="generate a MetaWorld dataset")
+    p.add_argument("--task", required=True)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True)
+    p.add_argument("--episodes-per-block", type=int, default=100)
+    p.add_argument("--episode-length", type=int, default=500)
+    p.add_argument("--pool-size", type=int, default=10000)
+    p.add_argument("--segment-length", type=int, default=25)
+    p.add_argument("--label-discount", type=float, default=1.0)
+    p.add_argument("--no-progress", action="store_true")
+
+    p = sub.add_parser("check-data", help="load a dataset with all checks and summarise it")
+    p.add_argument("path")
+
+    p = sub.add_parser("config", help="print the resolved run config")
+    _add_run_arguments(p)
+
+    p = sub.add_parser("train", help="train into --out (resumes from its checkpoint)")
+    _add_run_arguments(p)
+    p.add_argument("--out", required=True, nargs="+", help="run folder (one per seed)")
+    p.add_argument("--no-progress", action="store_true")
+
+    args = parser.parse_args(argv)
+    from ipl.config import ConfigError
+    from ipl.data.errors import DatasetError
+
+    try:
+        if args.command == "make-data":
+            from ipl.data.metaworld_offline import generate_metaworld_dataset
+
+            path = generate_metaworld_dataset(
+                args.task, args.seed, args.out, episodes_per_block=args.episodes_per_block,
+                episode_length=args.episode_length, pool_size=args.pool_size,
+                segment_length=args.segment_length, label_discount=args.label_discount,
+                progress=not args.no_progress,
+            )
+            print(path)
+        elif args.command == "check-data":
+            from ipl.data.metaworld_offline import load_metaworld_dataset
+
+            dataset = load_metaworld_dataset(args.path)
+            summary = {
+                "path": args.path,
+                "steps": int(len(dataset.rewards)),
+                "episodes": int(len(dataset.episode_starts)),
+                "preference_pool": int(len(dataset.preference_labels)),
+                "attrs": {k: (v.item() if hasattr(v, "item") else v) for k, v in dataset.attrs.items()},
+            }
+            print(json.dumps(summary, indent=2, default=str))
+        elif args.command == "config":
+            for config in _run_configs(args):
+                print(yaml.safe_dump(config, sort_keys=False))
+        elif args.command == "train":
+            from ipl.train import train_runs
+
+            configs = _run_configs(args)
+            if len(args.out) != len(configs):
+                parser.error(f"--out needs one folder per seed ({len(configs)}), got {len(args.out)}")
+            for curve in train_runs(configs, args.out, progress=not args.no_progress):
+                print(curve)
+    except (ConfigError, DatasetError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

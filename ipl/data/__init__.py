@@ -1,0 +1,1 @@
+"""Offline datasets: generation, on-disk formats and validated loading."""

@@ -1,0 +1,48 @@
+import torch
+
+from ipl.networks import Critic, EnsembleMLP, GaussianActor, member_generators, polyak_update
+
+
+def test_orthogonal_init_and_zero_bias():
+    mlp = EnsembleMLP(3, 8, [8], 8)
+    mlp.reset_parameters(member_generators([1, 2, 3], stream=0))
+    for layer in mlp.layers:
+        for w in layer.weight:
+            assert torch.allclose(w.T @ w, torch.eye(8), atol=1e-5)
+        assert torch.count_nonzero(layer.bias) == 0
+
+
+def test_stacked_members_equal_separate_networks():
+    # Member i of a stacked ensemble starts from the weights a separate run with seed i gets,
+    # and computes the same function.
+    stacked = Critic(2, 5, 2, [16, 16], n_critics=2)
+    stacked.reset_parameters(member_generators([7, 8], stream=2))
+    alone = [Critic(1, 5, 2, [16, 16], n_critics=2) for _ in range(2)]
+    for net, seed in zip(alone, [7, 8]):
+        net.reset_parameters(member_generators([seed], stream=2))
+    obs, act = torch.randn(2, 4, 5), torch.randn(2, 4, 2)
+    q = stacked(obs, act)
+    assert q.shape == (2, 2, 4)
+    for i, net in enumerate(alone):
+        assert torch.allclose(q[i], net(obs[i : i + 1], act[i : i + 1])[0], atol=1e-6)
+
+
+def test_actor_mean_is_tanh_bounded_and_log_std_clamped():
+    actor = GaussianActor(1, 3, 2, [8], log_std_bounds=(-5.0, 2.0))
+    actor.reset_parameters(member_generators([0], stream=1))
+    obs = 100 * torch.randn(1, 10, 3)
+    assert actor.mean(obs).abs().max() <= 1.0
+    with torch.no_grad():
+        actor.log_std.fill_(10.0)
+    assert torch.allclose(actor.std(), torch.full((1, 1, 2), torch.e**2))
+    # log N(a; μ, σ) summed over dims, checked against torch.distributions
+    a = torch.rand(1, 10, 2)
+    dist = torch.distributions.Normal(actor.mean(obs), actor.std())
+    assert torch.allclose(actor.log_prob(obs, a), dist.log_prob(a).sum(-1), atol=1e-5)
+
+
+def test_polyak_update():
+    a, b = torch.nn.Linear(2, 2), torch.nn.Linear(2, 2)
+    before = a.weight.detach().clone()
+    polyak_update(a, b, 0.25)
+    assert torch.allclose(a.weight, 0.75 * before + 0.25 * b.weight)
