@@ -218,7 +218,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
                     "step": step_index,
                     "success_rate": float(result.success_rate[run]),
                     "episode_return": float(result.episode_return[run]),
-                    **averager.pop(run) if averager.sums else {},
+                    **(averager.pop(run) if averager.sums else {}),
                 })
             averager.reset()
             evaluated_at = step_index

@@ -31,8 +31,6 @@ class MRIQL(IQL):
             logits = losses.preference_logits(predicted[:, 0], predicted[:, 1])
             reward_loss = losses.preference_loss(logits, batch.labels)
             step(self.optimizers["reward"], reward_loss)
-            logs["loss_reward"] = reward_loss.detach()
-        else:
-            logs["loss_reward"] = torch.full((self.runs,), float("nan"))
+            logs["loss_reward"] = reward_loss.detach()  # absent once r_θ is frozen
         with torch.no_grad():
             return self.reward_net(obs, actions), logs

@@ -91,6 +91,7 @@ def load_curves(records: list[Mapping]) -> pd.DataFrame:
     """
     extra_metadata: list[str] = []
     frames = []
+    run_metadata: list[dict] = []
     seen_runs: dict[tuple, str] = {}
     for index, record in enumerate(records):
         missing = [k for k in REQUIRED_RECORD_KEYS if k not in record]
@@ -111,13 +112,18 @@ def load_curves(records: list[Mapping]) -> pd.DataFrame:
             raise CurveError(f"runs {seen_runs[run_key]} and {path} have identical metadata {metadata}")
         seen_runs[run_key] = str(path)
 
-        for key in METADATA_COLUMNS:
-            metadata.setdefault(key, None)
-        frames.append(curve.assign(**metadata))
+        frames.append(curve)
+        run_metadata.append(metadata)
 
     if not frames:
         return _normalise_dtypes(pd.DataFrame(columns=_ordered_columns([], [])))
     long = pd.concat(frames, ignore_index=True, sort=False)
+    # Metadata is added after the concat: per-run all-None columns would otherwise trip pandas'
+    # dtype inference for empty/all-NA entries.
+    lengths = [len(frame) for frame in frames]
+    for key in list(METADATA_COLUMNS) + extra_metadata:
+        per_run = [metadata.get(key) for metadata in run_metadata]
+        long[key] = pd.Series(np.repeat(np.array(per_run, dtype=object), lengths), index=long.index)
     long = long[_ordered_columns(long.columns, extra_metadata)]
     return _normalise_dtypes(long)
 

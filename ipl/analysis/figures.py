@@ -160,9 +160,8 @@ def _legend_handles(hue_order: Sequence[str], palette: dict) -> list[Line2D]:
 
 
 def _empty_panel(ax, text: str) -> None:
+    # Ticks stay: removing them would also remove them from the axes this one shares y with.
     ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.4")
-    ax.set_xticks([])
-    ax.set_yticks([])
 
 
 def _with_plot_columns(df: pd.DataFrame) -> pd.DataFrame:
@@ -198,11 +197,11 @@ def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf) -> tuple[Path
                     ax = axes[row, col]
                     size_mask = df["query_size"].isna() if pd.isna(size) else df["query_size"] == size
                     cell = df[(df["task"] == task) & size_mask]
-                    _format_axes(ax, max_step, dataset_title(task, size))
                     if cell.empty:
                         _empty_panel(ax, "no runs")
                     else:
                         _draw_curves(ax, cell, hue_order, palette)
+                    _format_axes(ax, max_step, dataset_title(task, size))
             fig.supxlabel("Gradient steps")
             fig.supylabel("Success rate (%)")
             fig.suptitle(suptitle)
@@ -286,6 +285,7 @@ def figure6(df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = 
             len(datasets),
             figsize=(PANEL_SIZE[0] * len(datasets) + 1.4, PANEL_SIZE[1] * len(FIGURE6_ROWS)),
             squeeze=False,
+            sharex="col",  # datasets can have different training lengths (MetaWorld vs D4RL)
             sharey=True,
         )
         try:
@@ -306,11 +306,12 @@ def figure6(df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = 
                     ax = axes[row, col]
                     size_mask = rows["query_size"].isna() if pd.isna(size) else rows["query_size"] == size
                     cell = rows[(rows["task"] == task) & size_mask] if not rows.empty else rows
-                    _format_axes(ax, max_step, dataset_title(task, size) if row == 0 else None)
                     if cell.empty:
                         _empty_panel(ax, "no runs")
                     else:
                         _draw_curves(ax, cell, hue_order, palette)
+                    # After drawing: seaborn sets its own axis labels.
+                    _format_axes(ax, max_step, dataset_title(task, size) if row == 0 else None)
                     if col == 0:
                         ax.set_ylabel(f"{row_label}\nSuccess rate (%)")
                 if hue_order:

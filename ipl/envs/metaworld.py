@@ -22,7 +22,9 @@ from metaworld.env_dict import ALL_V3_ENVIRONMENTS
 from metaworld.policies.policy import Policy
 from metaworld.sawyer_xyz_env import SawyerXYZEnv
 
-SUITE_TASKS = ("assembly-v3", "button-press-v3", "drawer-open-v3", "plate-slide-v3", "sweep-into-v3")
+SUITE_TASKS = (
+    "assembly-v3", "button-press-v3", "drawer-open-v3", "plate-slide-v3", "sweep-into-v3",
+)
 ALL_TASKS = tuple(sorted(ALL_V3_ENVIRONMENTS))
 
 PLACEHOLDER_STREAM = 0

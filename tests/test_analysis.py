@@ -1,0 +1,517 @@
+"""Fast tests of ipl.analysis on synthetic curves built here, plus a check of paper_results.csv."""
+
+from __future__ import annotations
+
+import csv
+import re
+import warnings
+from pathlib import Path
+
+import matplotlib.image
+import numpy as np
+import pandas as pd
+import pytest
+
+from ipl.analysis import curves, stats, tables
+
+REPO = Path(__file__).resolve().parents[1]
+PAPER_CSV = REPO / "workflow" / "resources" / "paper_results.csv"
+APPENDIX = Path("/work/shared/paper/ipl-appendix.txt")
+TABLE6_SOURCE = "IPL appendix, Table 6 (arXiv 2305.15363v2 appendix text in the project's paper source)"
+TABLE2_SOURCE = (
+    "not available: the numeric cells of the paper's main-text Table 2 are not in the project's paper source"
+)
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+# --------------------------------------------------------------------------------------------
+# Synthetic data
+
+
+def cell_frame(success_by_seed: dict[int, list[float]], steps=(0, 2500, 5000)) -> pd.DataFrame:
+    """One cell in long format: {seed: [success at each step]}."""
+    rows = [
+        {"seed": seed, "step": step, "success_rate": value}
+        for seed, values in success_by_seed.items()
+        for step, value in zip(steps, values)
+    ]
+    return pd.DataFrame(rows)
+
+
+def write_curve(path: Path, steps, success, losses: dict[str, list[float]] | None = None) -> Path:
+    frame = pd.DataFrame({"step": steps, "success_rate": success, "episode_return": np.arange(len(steps)) * 10.0})
+    for name, values in (losses or {}).items():
+        frame[name] = values
+    path.parent.mkdir(parents=True, exist_ok=True)
+    frame.to_csv(path, index=False)
+    return path
+
+
+def synthetic_runs(tmp_path: Path, cells: list[dict], seeds_success: dict, steps=(0, 2500, 5000)) -> pd.DataFrame:
+    """Write one curve per (cell, seed) and load them; seeds_success maps a cell index to {seed: [success...]}."""
+    records = []
+    for index, meta in enumerate(cells):
+        for seed, values in seeds_success[index].items():
+            name = "_".join(str(v) for v in meta.values())
+            path = write_curve(tmp_path / name / f"seed-{seed}" / "curve.csv", list(steps), values)
+            records.append({**meta, "seed": seed, "path": str(path)})
+    return curves.load_curves(records)
+
+
+def table6_meta(task, method, arch, query_size, scale="quick"):
+    return {"experiment": "table6", "task": task, "method": method, "arch": arch,
+            "query_size": query_size, "scale": scale}
+
+
+# --------------------------------------------------------------------------------------------
+# Statistics
+
+
+# Hand-worked cell: 2 seeds x 3 steps (0, 2500, 5000).
+#   seed 1: 0.1, 0.8, 0.5
+#   seed 2: 0.9, 0.6, 0.1
+#   seed means per step: 0.5, 0.7, 0.3 -> max at step 2500 -> mean 70.0
+#   values at 2500: 0.8, 0.6 -> ddof=0 std = |0.8 - 0.6| / 2 = 0.1 -> 10.0
+#   (averaging each seed's own max would give (0.8 + 0.9) / 2 = 85, which the paper rejects)
+#   final step 5000: 0.5, 0.1 -> mean 30.0, std 0.2 -> 20.0
+HAND_CELL = {1: [0.1, 0.8, 0.5], 2: [0.9, 0.6, 0.1]}
+
+
+def test_paper_statistic_hand_worked():
+    result = stats.paper_statistic(cell_frame(HAND_CELL))
+    assert result.mean == pytest.approx(70.0)
+    assert result.std == pytest.approx(10.0)
+    assert result.step == 2500
+    assert result.n_seeds == 2
+
+
+def test_final_statistic_hand_worked():
+    result = stats.final_statistic(cell_frame(HAND_CELL))
+    assert result.mean == pytest.approx(30.0)
+    assert result.std == pytest.approx(20.0)
+    assert result.step == 5000
+
+
+def test_paper_statistic_ties_pick_earliest_step_and_uses_shared_steps():
+    # Seed means 0.5, 0.5, 0.2: a tie, so the earlier step 0 wins.
+    tie = cell_frame({1: [0.5, 0.5, 0.2], 2: [0.5, 0.5, 0.2]})
+    assert stats.paper_statistic(tie).step == 0
+    # Seed 2 stopped after step 2500: step 5000 (where seed 1 alone is 1.0) must not count.
+    partial = pd.concat([
+        cell_frame({1: [0.0, 0.4, 1.0]}),
+        cell_frame({2: [0.0, 0.6]}, steps=(0, 2500)),
+    ])
+    peak = stats.paper_statistic(partial)
+    assert (peak.step, peak.mean) == (2500, pytest.approx(50.0))
+    assert stats.final_statistic(partial).step == 2500
+
+
+def test_paper_statistic_rejects_duplicate_seed_steps():
+    doubled = pd.concat([cell_frame(HAND_CELL), cell_frame(HAND_CELL)])
+    with pytest.raises(ValueError, match="more than one row"):
+        stats.paper_statistic(doubled)
+
+
+def test_iqm_of_known_values_and_deterministic_ci():
+    # 8 values, trim 25% = 2 from each end -> mean of [2, 3, 4, 5] = 3.5.
+    values = [0, 1, 2, 3, 4, 5, 6, 100]
+    first = stats.iqm_with_ci(values)
+    assert first.iqm == pytest.approx(3.5)
+    assert first.ci_low <= first.iqm <= first.ci_high
+    assert first.ci_low < first.ci_high
+    assert stats.iqm_with_ci(values) == first
+    assert stats.iqm_with_ci(values, n_resamples=2000, seed=7) == stats.iqm_with_ci(values, n_resamples=2000, seed=7)
+
+
+def test_iqm_degenerate_cases_give_point_ci_without_warnings():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert stats.iqm_with_ci([42.0]) == stats.IQMResult(42.0, 42.0, 42.0)
+        assert stats.iqm_with_ci([5.0, 5.0, 5.0, 5.0, 5.0]) == stats.IQMResult(5.0, 5.0, 5.0)
+        near = stats.iqm_with_ci([0.0, 0.0, 0.0, 0.0, 5.0])
+    assert near.ci_low <= near.iqm <= near.ci_high
+    with pytest.raises(ValueError):
+        stats.iqm_with_ci([])
+
+
+def test_cell_table_columns_and_determinism():
+    frame = pd.concat([
+        cell_frame(HAND_CELL).assign(task="a", method="m"),
+        cell_frame({1: [0.2, 0.2, 0.2], 2: [0.4, 0.4, 0.4], 3: [0.6, 0.6, 0.6]}).assign(task="b", method="m"),
+    ])
+    table = stats.cell_table(frame, by=["task", "method"])
+    assert list(table.columns) == ["task", "method", *stats.CELL_STAT_COLUMNS]
+    assert list(table["task"]) == ["a", "b"]
+    row_a = table.iloc[0]
+    assert (row_a.n_seeds, row_a.paper_stat_step, row_a.final_step) == (2, 2500, 5000)
+    assert row_a.paper_stat_mean == pytest.approx(70.0)
+    # IQM of the per-seed scores at the chosen step [80, 60]: 2 values, nothing trimmed -> 70.
+    assert row_a.iqm == pytest.approx(70.0)
+    assert row_a.iqm_ci_low <= 70.0 <= row_a.iqm_ci_high
+    # Cell b is flat; first step of the tie is reported, IQM of [20, 40, 60] trims 0 -> 40.
+    row_b = table.iloc[1]
+    assert (row_b.paper_stat_step, row_b.paper_stat_mean) == (0, pytest.approx(40.0))
+    assert row_b.iqm == pytest.approx(40.0)
+    pd.testing.assert_frame_equal(table, stats.cell_table(frame, by=["task", "method"]))
+
+
+def test_cell_table_names_the_cell_mixing_runs():
+    mixed = pd.concat([cell_frame(HAND_CELL), cell_frame(HAND_CELL)]).assign(task="x")
+    with pytest.raises(ValueError, match="'task': 'x'"):
+        stats.cell_table(mixed, by=["task"])
+
+
+# --------------------------------------------------------------------------------------------
+# Loading curves
+
+
+def test_load_curves_long_format(tmp_path):
+    ipl = write_curve(tmp_path / "ipl.csv", [0, 2500], [0.0, 0.5], {"loss_preference": [1.0, 0.5]})
+    mr = write_curve(tmp_path / "mr.csv", [0, 2500], [0.1, 0.2], {"loss_reward": [2.0, 1.0]})
+    base = {"experiment": "fig6_lambda", "task": "drawer-open-v3", "arch": "3x256", "query_size": 500, "seed": 1}
+    df = curves.load_curves([
+        {**base, "method": "ipl_iql", "lam": 0.5, "path": str(ipl)},
+        {**base, "method": "mr_iql", "reward_steps": 20000, "scale": "quick", "path": str(mr)},
+    ])
+    assert len(df) == 4
+    assert "path" not in df.columns
+    assert list(df.columns[: len(curves.METADATA_COLUMNS)]) == list(curves.METADATA_COLUMNS)
+    assert {"step", "success_rate", "episode_return", "loss_preference", "loss_reward"} <= set(df.columns)
+    ipl_rows = df[df["method"] == "ipl_iql"]
+    assert ipl_rows["loss_reward"].isna().all() and ipl_rows["lam"].eq(0.5).all()
+    assert ipl_rows["reward_steps"].isna().all() and ipl_rows["scale"].isna().all()
+    assert df["step"].dtype == np.int64
+
+
+def test_load_curves_errors_name_the_file(tmp_path):
+    base = {"experiment": "table6", "task": "t", "method": "m", "arch": "2x64", "query_size": 500, "seed": 1}
+    missing = tmp_path / "nope" / "curve.csv"
+    with pytest.raises(curves.CurveError, match=re.escape(str(missing))):
+        curves.load_curves([{**base, "path": str(missing)}])
+    no_success = tmp_path / "bad.csv"
+    pd.DataFrame({"step": [0, 2500], "episode_return": [1.0, 2.0]}).to_csv(no_success, index=False)
+    with pytest.raises(curves.CurveError, match=re.escape(str(no_success)) + ".*success_rate"):
+        curves.load_curves([{**base, "path": str(no_success)}])
+    no_step = tmp_path / "nostep.csv"
+    pd.DataFrame({"success_rate": [0.0]}).to_csv(no_step, index=False)
+    with pytest.raises(curves.CurveError, match=re.escape(str(no_step)) + ".*step"):
+        curves.load_curves([{**base, "path": str(no_step)}])
+    with pytest.raises(curves.CurveError, match="lacks key"):
+        curves.load_curves([{"path": str(no_step)}])
+
+
+def test_write_long_csv_roundtrip_without_leftovers(tmp_path):
+    path = write_curve(tmp_path / "c.csv", [0, 2500], [0.0, 0.5], {"loss_actor": [1.0, 0.5]})
+    df = curves.load_curves([{"experiment": "table2", "task": "t", "method": "m", "arch": "3x256",
+                              "query_size": 500, "seed": 3, "scale": "smoke", "path": str(path)}])
+    out = tmp_path / "out" / "curves_long.csv"
+    curves.write_long_csv(df, out)
+    assert sorted(p.name for p in out.parent.iterdir()) == ["curves_long.csv"]
+    pd.testing.assert_frame_equal(curves.read_long_csv(out), df, check_dtype=False)
+
+
+# --------------------------------------------------------------------------------------------
+# Result tables
+
+
+@pytest.mark.parametrize(
+    "paper_mean, paper_std, ours, low, high, expected",
+    [
+        (50.0, 1.0, 60.0, 45.0, 55.0, "agrees"),  # inside the CI, outside one std
+        (50.0, 12.0, 60.0, 60.0, 60.0, "agrees"),  # outside the CI, within one std
+        (50.0, 10.0, 60.0, 55.0, 65.0, "agrees"),  # exactly one std away counts as within
+        (50.0, 5.0, 60.0, 55.0, 65.0, "differs"),
+        (float("nan"), float("nan"), 60.0, 55.0, 65.0, "no paper value"),
+        (50.0, 5.0, float("nan"), float("nan"), float("nan"), "no runs"),
+    ],
+)
+def test_verdict(paper_mean, paper_std, ours, low, high, expected):
+    assert tables.verdict(paper_mean, paper_std, ours, low, high) == expected
+
+
+def table6_synthetic(tmp_path):
+    cells = [
+        # Paper 99.0 ± 1.0. Ours mean 96.8 (2.2 away > 1 std), IQM of [90, 95, 99, 100, 100] trims one
+        # each end -> 98, and the bootstrap CI (about 91.7 to 100) contains 99 -> agrees via the CI.
+        table6_meta("button-press-v3", "mr_iql", "2x35", 4000),
+        # Paper 89.8 ± 11.3. Ours 80 on every seed: zero-width CI, but 9.8 <= 11.3 -> agrees via std.
+        table6_meta("drawer-open-v3", "ipl_awac", "2x64", 500),
+        # Paper 55.8 ± 5.9. Ours 20 everywhere -> differs.
+        table6_meta("sweep-into-v3", "mr_iql", "2x64", 1000),
+    ]
+    flat = lambda v: [v, v, v]  # noqa: E731
+    seeds = {
+        0: {s: flat(v) for s, v in zip(range(1, 6), [0.90, 0.95, 0.99, 1.0, 1.0])},
+        1: {s: flat(0.8) for s in range(1, 6)},
+        2: {s: flat(0.2) for s in range(1, 6)},
+    }
+    return synthetic_runs(tmp_path, cells, seeds)
+
+
+def test_table6_has_paper_grid_and_verdicts(tmp_path):
+    df = table6_synthetic(tmp_path)
+    table = tables.table6(df, PAPER_CSV)
+    assert len(table) == 48
+    expected_columns = ["task", "method", "arch", "query_size", "scale", *stats.CELL_STAT_COLUMNS,
+                        "paper_mean", "paper_std", "paper_source", "diff", "verdict"]
+    assert list(table.columns) == expected_columns
+    assert table["paper_mean"].notna().all() and table["paper_std"].notna().all()
+    assert (table["paper_source"] == TABLE6_SOURCE).all()
+    assert (table["scale"] == "quick").all()
+
+    by_cell = table.set_index(["task", "method", "arch", "query_size"])
+    first = by_cell.loc[("button-press-v3", "mr_iql", "2x35", 500)]
+    assert (first.paper_mean, first.paper_std) == (73.9, 8.9)
+
+    agrees_ci = by_cell.loc[("button-press-v3", "mr_iql", "2x35", 4000)]
+    assert agrees_ci.paper_stat_mean == pytest.approx(96.8)
+    assert agrees_ci.iqm == pytest.approx(98.0)
+    assert agrees_ci["diff"] == pytest.approx(96.8 - 99.0)
+    assert agrees_ci.verdict == "agrees"
+    agrees_std = by_cell.loc[("drawer-open-v3", "ipl_awac", "2x64", 500)]
+    assert agrees_std.iqm_ci_low == agrees_std.iqm_ci_high == pytest.approx(80.0)
+    assert agrees_std.verdict == "agrees"
+    assert by_cell.loc[("sweep-into-v3", "mr_iql", "2x64", 1000)].verdict == "differs"
+    assert (table["verdict"] == "no runs").sum() == 45
+    assert (table.loc[table["verdict"] == "no runs", "n_seeds"] == 0).all()
+
+
+def test_table6_missing_paper_cell_and_extra_runs(tmp_path):
+    df = table6_synthetic(tmp_path)
+    extra = synthetic_runs(tmp_path / "extra", [table6_meta("assembly-v3", "mr_iql", "2x35", 500)],
+                           {0: {1: [0.1, 0.1, 0.1]}})
+    paper = pd.read_csv(PAPER_CSV)
+    blank = (paper["table"] == "table6") & (paper["task"] == "sweep-into-v3") & (paper["method"] == "mr_iql") \
+        & (paper["arch"] == "2x64") & (paper["query_size"] == 1000)
+    paper.loc[blank, ["mean", "std"]] = np.nan
+    edited = tmp_path / "paper.csv"
+    paper.to_csv(edited, index=False)
+
+    table = tables.table6(pd.concat([df, extra], ignore_index=True), edited)
+    assert len(table) == 49
+    by_cell = table.set_index(["task", "method", "arch", "query_size"])
+    assert by_cell.loc[("sweep-into-v3", "mr_iql", "2x64", 1000)].verdict == "no paper value"
+    assert by_cell.loc[("assembly-v3", "mr_iql", "2x35", 500)].verdict == "no paper value"
+    assert table.iloc[-1]["task"] == "assembly-v3"  # runs outside the paper grid come last
+
+
+def test_table6_refuses_mixed_scales(tmp_path):
+    quick = table6_synthetic(tmp_path / "q")
+    paper_scale = quick.assign(scale="paper")
+    with pytest.raises(ValueError, match="several scales"):
+        tables.table6(pd.concat([quick, paper_scale]), PAPER_CSV)
+    assert len(tables.table6(pd.concat([quick, paper_scale]), PAPER_CSV, scale="paper")) == 48
+
+
+def test_table2_paper_columns_empty(tmp_path):
+    cells = [{"experiment": "table2", "task": "drawer-open-v3", "method": m, "arch": "3x256",
+              "query_size": 500, "scale": "smoke"} for m in ("mr_iql", "ipl_iql")]
+    df = synthetic_runs(tmp_path, cells, {0: {1: [0.0, 0.2, 0.4]}, 1: {1: [0.0, 0.5, 0.9]}})
+    table = tables.table2(df, PAPER_CSV)
+    assert len(table) == 40
+    assert table["paper_mean"].isna().all() and table["paper_std"].isna().all() and table["diff"].isna().all()
+    assert (table["verdict"] == "no paper value").all()
+    assert (table["paper_source"] == TABLE2_SOURCE).all()
+    ipl = table.set_index(["task", "method", "arch", "query_size"]).loc[("drawer-open-v3", "ipl_iql", "3x256", 500)]
+    assert (ipl.n_seeds, ipl.paper_stat_mean, ipl.paper_stat_step) == (1, pytest.approx(90.0), 5000)
+
+
+def test_controls_and_ablation_tables(tmp_path):
+    controls = synthetic_runs(
+        tmp_path / "c",
+        [{"experiment": "controls", "task": "drawer-open-v3", "method": m, "arch": "3x256", "query_size": 500,
+          "scale": "quick"} for m in ("oracle_iql", "zero_reward_iql")],
+        {0: {1: [0.0, 0.9, 1.0], 2: [0.0, 0.7, 0.8]}, 1: {1: [0.0, 0.0, 0.1], 2: [0.0, 0.1, 0.1]}},
+    )
+    ctable = tables.controls_table(controls)
+    assert list(ctable["method"]) == ["oracle_iql", "zero_reward_iql"]
+    assert list(ctable.columns) == tables.CELL_KEYS + ["scale", *stats.CELL_STAT_COLUMNS]
+    assert ctable.iloc[0].paper_stat_mean == pytest.approx(90.0)
+
+    lam_cells = [{"experiment": "fig6_lambda", "task": "drawer-open-v3", "method": "ipl_iql", "arch": "3x256",
+                  "query_size": 500, "lam": lam, "scale": "quick"} for lam in (0.5, 2.0)]
+    ablation = synthetic_runs(tmp_path / "a", lam_cells, {0: {1: [0.1, 0.2, 0.3]}, 1: {1: [0.4, 0.5, 0.6]}})
+    atable = tables.ablation_table(pd.concat([controls, ablation], ignore_index=True), "lam")
+    assert list(atable["lam"]) == [0.5, 2.0]
+    assert list(atable["paper_stat_mean"]) == [pytest.approx(30.0), pytest.approx(60.0)]
+
+
+def test_write_csv_atomic(tmp_path):
+    target = tmp_path / "deep" / "t.csv"
+    tables.write_csv_atomic(pd.DataFrame({"a": [1, 2]}), target)
+    assert target.read_text().splitlines() == ["a", "1", "2"]
+    assert [p.name for p in target.parent.iterdir()] == ["t.csv"]
+
+
+# --------------------------------------------------------------------------------------------
+# Hyperparameter tables
+
+HPARAMS = {
+    "name": "metaworld",
+    "source": "IPL appendix, Table 5",
+    "common": {
+        "network": {"hidden": [256, 256, 256]},
+        "optim": {"lr": 3e-4},
+        "algo": {"beta": 4.0, "expectile": 0.7, "discount": 0.99},
+        "data": {"batch_pairs": 16, "segment_length": 25, "window": 16, "offline_batch": 256},
+        "schedule": {"steps": 200000},
+    },
+    "methods": {
+        "mr_iql": {"algo": {"reward_steps": 20000}},
+        "ipl_iql": {"algo": {"lam": 0.5, "beta": 3.0}, "mystery": {"knob": 7}},
+    },
+}
+
+
+def test_hyperparameter_table_flattens_and_formats():
+    table = tables.hyperparameter_table(HPARAMS)
+    assert list(table.columns) == ["parameter", "label", "section", "mr_iql", "ipl_iql"]
+    rows = table.set_index("parameter")
+    assert rows.loc["network.hidden", "label"] == "Q, V, π Arch"
+    assert rows.loc["network.hidden", "mr_iql"] == "3x 256d"
+    assert rows.loc["optim.lr", "ipl_iql"] == "0.0003"
+    assert rows.loc["algo.beta", "mr_iql"] == "4.0" and rows.loc["algo.beta", "ipl_iql"] == "3.0"
+    assert rows.loc["algo.expectile", "label"] == "τ"
+    assert rows.loc["schedule.steps", "mr_iql"] == "200k"
+    assert rows.loc["data.batch_pairs", "label"] == "D_p Batch Size"
+    assert rows.loc["algo.reward_steps"].tolist()[1:] == ["mr_iql", "20k", "—"]
+    assert rows.loc["algo.lam"].tolist()[1:] == ["ipl_iql", "—", "0.5"]
+    assert rows.loc["algo.lam", "label"] == "λ"
+    # Unknown keys are kept under their dotted name.
+    assert rows.loc["mystery.knob"].tolist() == ["mystery.knob", "ipl_iql", "—", "7"]
+    assert rows.loc["data.offline_batch", "section"] == "common"
+    assert list(table["parameter"][:2]) == ["network.hidden", "optim.lr"]  # paper row order first
+    assert table.attrs["name"] == "metaworld" and table.attrs["source"] == "IPL appendix, Table 5"
+    assert HPARAMS["common"]["algo"]["beta"] == 4.0  # the config is not mutated
+
+
+def test_hyperparameter_table_column_selection_and_benchmarks():
+    headed = tables.hyperparameter_table(HPARAMS, columns={"ipl_iql": "IPL", "mr_iql": "MR"})
+    assert list(headed.columns[3:]) == ["IPL", "MR"]
+    with pytest.raises(ValueError, match="no method"):
+        tables.hyperparameter_table(HPARAMS, columns=["pt"])
+    locomotion = {**HPARAMS, "common": {**HPARAMS["common"], "schedule": {"steps": 1_000_000}}}
+    by_bench = tables.hyperparameter_table_by_benchmark({"Locomotion": locomotion, "MetaWorld": HPARAMS}, "mr_iql")
+    steps = by_bench.set_index("parameter").loc["schedule.steps"]
+    assert (steps["Locomotion"], steps["MetaWorld"]) == ("1 Mil", "200k")
+    assert tables.format_hyperparameter("data.segment_length", [100, 50]) == "100, 50"
+    assert tables.format_hyperparameter("network.hidden", [256, 128]) == "256d, 128d"
+
+
+# --------------------------------------------------------------------------------------------
+# Figures
+
+
+def assert_png_and_pdf(png: Path, pdf: Path):
+    assert png.read_bytes()[:8] == PNG_SIGNATURE
+    image = matplotlib.image.imread(png)
+    assert image.ndim == 3 and image.shape[0] > 50 and image.shape[1] > 50
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+    assert not [p for p in png.parent.iterdir() if p.name.startswith(".")]  # no temp files left
+
+
+def scaling_runs(tmp_path, seeds=(1, 2, 3), steps=(0, 2500, 5000, 7500)):
+    cells = [{"experiment": "table2", "task": t, "method": m, "arch": "3x256", "query_size": q, "scale": "smoke"}
+             for t in ("drawer-open-v3", "plate-slide-v3") for m in ("ipl_iql", "mr_iql") for q in (500, 1000)]
+    rng = np.random.default_rng(0)
+    success = {i: {s: list(rng.uniform(0, 1, len(steps))) for s in seeds} for i in range(len(cells))}
+    return synthetic_runs(tmp_path, cells, success, steps=steps)
+
+
+def test_figure5_writes_png_and_pdf(tmp_path):
+    from ipl.analysis import figures
+
+    png, pdf = figures.figure5(scaling_runs(tmp_path / "runs"), tmp_path / "fig" / "figure5.png")
+    assert pdf == tmp_path / "fig" / "figure5.pdf"
+    assert_png_and_pdf(png, pdf)
+
+
+def test_figures_handle_single_seed_and_single_step(tmp_path):
+    from ipl.analysis import figures
+
+    df = scaling_runs(tmp_path / "runs", seeds=(1,), steps=(0,))
+    png, pdf = figures.figure5(df, tmp_path / "f5.png", tmp_path / "other" / "f5.pdf")
+    assert_png_and_pdf(png, pdf)
+    controls = df.assign(experiment="controls", method="oracle_iql").drop_duplicates(["task", "query_size"])
+    assert_png_and_pdf(*figures.controls_figure(controls, tmp_path / "controls.png"))
+
+
+def test_figure6_columns_follow_datasets(tmp_path):
+    from ipl.analysis import figures
+
+    base = {"task": "drawer-open-v3", "arch": "3x256", "query_size": 500, "scale": "quick"}
+    cells = [{**base, "experiment": "fig6_lambda", "method": "ipl_iql", "lam": lam} for lam in (0.5, 1.0, 4.0)]
+    cells += [{**base, "experiment": "fig6_reward_steps", "method": "mr_iql", "reward_steps": r} for r in (5000, 20000)]
+    # A second dataset present only in the λ row: its reward-steps panel is left empty.
+    cells += [{**base, "task": "hopper-medium-replay-v2", "experiment": "fig6_lambda", "method": "ipl_iql", "lam": 0.5}]
+    success = {i: {1: [0.1, 0.3, 0.5], 2: [0.2, 0.4, 0.4]} for i in range(len(cells))}
+    df = synthetic_runs(tmp_path / "runs", cells, success)
+    assert_png_and_pdf(*figures.figure6(df, tmp_path / "figure6.png"))
+    single = df[(df["seed"] == 1) & (df["step"] == 0)]
+    assert_png_and_pdf(*figures.figure6(single, tmp_path / "figure6_single.png"))
+    with pytest.raises(ValueError, match="no fig6"):
+        figures.figure6(df.assign(experiment="table2"), tmp_path / "none.png")
+
+
+def test_table6_figure(tmp_path):
+    from ipl.analysis import figures
+
+    table = tables.table6(table6_synthetic(tmp_path / "runs"), PAPER_CSV)
+    assert_png_and_pdf(*figures.table6_figure(table, tmp_path / "table6.png"))
+
+
+# --------------------------------------------------------------------------------------------
+# paper_results.csv against the appendix text
+
+TASK_LABELS = {"Button Press": "button-press-v3", "Drawer Open": "drawer-open-v3",
+               "Sweep Into": "sweep-into-v3", "Plate Slide": "plate-slide-v3"}
+METHOD_LABELS = {"MR (35)": ("mr_iql", "2x35"), "MR (64)": ("mr_iql", "2x64"), "IPL (64)": ("ipl_awac", "2x64")}
+
+
+def parse_appendix_table6(text: str) -> dict[tuple, tuple[str, str]]:
+    """{(task, method, arch, query_size): (mean, std)} as the strings printed in the appendix."""
+    lines = text.splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("Preference Queries"))
+    sizes = [int(f) for f in lines[header].split("\t")[1:] if f.strip()]
+    cells, task = {}, None
+    for line in lines[header + 1:]:
+        if line.startswith("Table 6:"):
+            break
+        if not line.strip():
+            continue
+        fields = [f.strip() for f in line.split("\t")]
+        task = TASK_LABELS[fields[0]] if fields[0] else task
+        method, arch = METHOD_LABELS[fields[1]]
+        values = re.findall(r"(\d+(?:\.\d+)?)\s*\\pm\s*(\d+(?:\.\d+)?)", line)
+        assert len(values) == len(sizes), line
+        for size, (mean, std) in zip(sizes, values):
+            cells[(task, method, arch, size)] = (mean, std)
+    return cells
+
+
+def read_paper_rows() -> list[dict]:
+    with PAPER_CSV.open(newline="") as stream:
+        return list(csv.DictReader(stream))
+
+
+def test_paper_results_match_appendix_table6():
+    if not APPENDIX.is_file():
+        pytest.skip(f"appendix text not found at {APPENDIX}; cannot cross-check Table 6")
+    appendix = parse_appendix_table6(APPENDIX.read_text())
+    assert len(appendix) == 48
+    rows = [r for r in read_paper_rows() if r["table"] == "table6"]
+    ours = {(r["task"], r["method"], r["arch"], int(r["query_size"])): (r["mean"], r["std"]) for r in rows}
+    assert len(ours) == len(rows) == 48
+    assert ours == appendix  # every number, compared as the printed decimal string
+    assert {r["source"] for r in rows} == {TABLE6_SOURCE}
+
+
+def test_paper_results_table2_rows_are_empty():
+    rows = [r for r in read_paper_rows() if r["table"] == "table2"]
+    cells = {(r["task"], r["method"], r["arch"], int(r["query_size"])) for r in rows}
+    tasks = {"assembly-v3", "button-press-v3", "drawer-open-v3", "plate-slide-v3", "sweep-into-v3"}
+    expected = {(t, m, "3x256", q) for t in tasks for m in ("mr_iql", "ipl_iql") for q in (500, 1000, 2000, 4000)}
+    assert len(rows) == 40 and cells == expected
+    assert all(r["mean"] == "" and r["std"] == "" and r["source"] == TABLE2_SOURCE for r in rows)
+    assert list(read_paper_rows()[0]) == list(tables.PAPER_COLUMNS)
+    assert len(tables.load_paper_results(PAPER_CSV)) == 88

@@ -1,0 +1,65 @@
+import pytest
+
+from ipl.config import ConfigError, build_run_config, load_hparams, method_hparams, parse_overrides
+
+RUN = dict(task="drawer-open-v3", dataset="data.h5", seed=1)
+
+
+def test_paper_defaults_follow_table5():
+    config = build_run_config("metaworld", "ipl_iql", **RUN)
+    assert config["network"]["hidden"] == [256, 256, 256]
+    assert config["algo"]["beta"] == 4.0 and config["algo"]["expectile"] == 0.7 and config["algo"]["lam"] == 0.5
+    assert config["data"]["batch_pairs"] == 16 and config["data"]["segment_length"] == 25 and config["data"]["window"] == 16
+    assert config["schedule"]["steps"] == 200_000 and config["optim"]["lr"] == 3e-4
+    assert build_run_config("metaworld", "mr_iql", **RUN)["algo"]["reward_steps"] == 20_000
+
+
+def test_official_variant_holds_the_codes_values():
+    hparams = load_hparams("metaworld")
+    iql = method_hparams(hparams, "ipl_iql", "official")
+    assert (iql["algo"]["lam"], iql["algo"]["beta"], iql["algo"]["expectile"]) == (3.0, 3.0, 0.75)
+    awac = method_hparams(hparams, "ipl_awac", "official")
+    assert awac["algo"]["lam"] == 0.0625 and awac["network"]["n_critics"] == 2
+    assert method_hparams(hparams, "ipl_awac")["network"]["n_critics"] == 1
+
+
+def test_overrides_are_parsed_as_yaml():
+    assert parse_overrides(["algo.lam=2", "network.hidden=[64,64]", "eval.stop_on_success=true"]) == {
+        "algo": {"lam": 2}, "network": {"hidden": [64, 64]}, "eval": {"stop_on_success": True}
+    }
+    with pytest.raises(ConfigError, match="key.path=value"):
+        parse_overrides(["lam"])
+
+
+@pytest.mark.parametrize(
+    "method, overrides, key",
+    [
+        ("ipl_iql", {"algo": {"lam": -1.0}}, "algo.lam"),
+        ("ipl_iql", {"algo": {"expectile": 1.5}}, "algo.expectile"),
+        ("ipl_iql", {"data": {"window": 30}}, "data.window"),
+        ("ipl_iql", {"network": {"hidden": []}}, "network.hidden"),
+        ("ipl_iql", {"algo": {"lamda": 1.0}}, "algo"),
+        ("mr_iql", {"algo": {"reward_steps": -5}}, "algo.reward_steps"),
+        ("ipl_iql", {"schedule": {"steps": "many"}}, "schedule.steps"),
+    ],
+)
+def test_bad_values_name_the_key(method, overrides, key):
+    with pytest.raises(ConfigError, match=f"'{key}'"):
+        build_run_config("metaworld", method, overrides=overrides, **RUN)
+
+
+def test_unknown_method_and_variant_list_what_is_allowed():
+    with pytest.raises(ConfigError, match="'method'.*allowed: ipl_iql"):
+        build_run_config("metaworld", "dqn", **RUN)
+    with pytest.raises(ConfigError, match="'variant'.*allowed: paper, official"):
+        build_run_config("metaworld", "ipl_iql", variant="typo", **RUN)
+    with pytest.raises(ConfigError, match="not found"):
+        load_hparams("nope")
+
+
+@pytest.mark.parametrize("name", ["metaworld", "d4rl", "robomimic"])
+@pytest.mark.parametrize("variant", ["paper", "official"])
+def test_every_shipped_method_config_validates(name, variant):
+    hparams = load_hparams(name)
+    for method in hparams["methods"]:
+        build_run_config(hparams, method, variant=variant, **RUN)

@@ -1,0 +1,123 @@
+"""Short training runs of every method on real (tiny) generated MetaWorld data: complete finite
+curves, determinism, resume after a kill, and a clear stop on a non-finite loss."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ipl.algos import ALGORITHMS
+from ipl.config import build_run_config
+from ipl.data.metaworld_offline import generate_metaworld_dataset
+from ipl.train import TrainingDivergedError, train
+
+TASK = "button-press-v3"
+TINY = {
+    "network": {"hidden": [32, 32]},
+    "data": {"query_size": 100},
+    "schedule": {"steps": 60, "eval_every": 20, "eval_episodes": 2, "checkpoint_every": 20},
+    "eval": {"max_episode_steps": 30},
+}
+
+
+@pytest.fixture(scope="module")
+def tiny_dataset(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("data") / "tiny.h5"
+    return generate_metaworld_dataset(TASK, 0, path, episodes_per_block=2, episode_length=60, pool_size=200, progress=False)
+
+
+def config_for(method, dataset, seed=1, **overrides):
+    from ipl.config import deep_merge
+
+    extra = {"algo": {"reward_steps": 30}} if method == "mr_iql" else {}
+    return build_run_config("metaworld", method, task=TASK, dataset=dataset, seed=seed,
+                            overrides=deep_merge(deep_merge(TINY, extra), overrides))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", sorted(ALGORITHMS))
+def test_short_run_writes_a_complete_finite_curve(method, tiny_dataset, tmp_path):
+    curve_path = train(config_for(method, tiny_dataset), tmp_path / "run", progress=False)
+    curve = pd.read_csv(curve_path)
+    assert list(curve["step"]) == [0, 20, 40, 60]
+    assert curve["success_rate"].between(0, 1).all()
+    losses = curve.drop(columns=["step", "success_rate", "episode_return"]).iloc[1:]
+    if method == "mr_iql":  # r_θ is frozen after reward_steps = 30: no reward loss after that
+        assert np.isfinite(losses.pop("loss_reward").iloc[0])
+    assert "loss_actor" in losses and np.isfinite(losses.to_numpy(dtype=float)).all()
+    for name in ("config.yaml", "meta.json", "policy.pt", "checkpoint.pt"):
+        assert (tmp_path / "run" / name).exists()
+
+
+@pytest.mark.slow
+def test_same_seed_same_curve_other_seed_other_curve(tiny_dataset, tmp_path):
+    a = train(config_for("ipl_iql", tiny_dataset), tmp_path / "a", progress=False).read_bytes()
+    b = train(config_for("ipl_iql", tiny_dataset), tmp_path / "b", progress=False).read_bytes()
+    c = train(config_for("ipl_iql", tiny_dataset, seed=2), tmp_path / "c", progress=False).read_bytes()
+    assert a == b
+    assert a != c
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["ipl_iql", "mr_iql"])
+def test_resume_after_kill_gives_the_uninterrupted_curve(method, tiny_dataset, tmp_path):
+    steps = {"schedule": {"steps": 1200, "eval_every": 100, "checkpoint_every": 100}}
+    reference = train(config_for(method, tiny_dataset, **steps), tmp_path / "reference", progress=False)
+
+    run_dir = tmp_path / "killed"
+    command = [sys.executable, "-m", "ipl", "train", "--method", method, "--task", TASK, "--dataset", str(tiny_dataset),
+               "--seed", "1", "--out", str(run_dir), "--no-progress",
+               "--set", "network.hidden=[32,32]", "--set", "data.query_size=100", "--set", "schedule.steps=1200",
+               "--set", "schedule.eval_every=100", "--set", "schedule.checkpoint_every=100",
+               "--set", "schedule.eval_episodes=2", "--set", "eval.max_episode_steps=30"]
+    if method == "mr_iql":
+        command += ["--set", "algo.reward_steps=30"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    progress = run_dir / "progress.csv"
+    deadline = time.time() + 120
+    while time.time() < deadline:  # kill once a few checkpoints exist, long before the end
+        if progress.exists() and len(progress.read_text().splitlines()) >= 4:
+            break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert not (run_dir / "curve.csv").exists(), "killed too late: the run had already finished"
+    assert (run_dir / "checkpoint.pt").exists()
+
+    resumed = subprocess.run(command, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr
+    assert (run_dir / "curve.csv").read_bytes() == reference.read_bytes()
+    import json
+
+    assert json.loads((run_dir / "meta.json").read_text())["resumed_from_step"] > 0
+
+
+def test_non_finite_loss_stops_with_step_and_loss_name(tiny_dataset, tmp_path, monkeypatch):
+    import torch
+
+    from ipl.algos.ipl_iql import IPLIQL
+
+    original = IPLIQL.update
+
+    def poisoned(self, batch, step_index):
+        logs = original(self, batch, step_index)
+        if step_index == 7:
+            logs["loss_preference"] = torch.full_like(logs["loss_preference"], float("nan"))
+        return logs
+
+    monkeypatch.setattr(IPLIQL, "update", poisoned)
+    with pytest.raises(TrainingDivergedError, match=r"step 7: loss 'loss_preference' is not finite"):
+        train(config_for("ipl_iql", tiny_dataset), tmp_path / "nan", progress=False)
+    assert not (tmp_path / "nan" / "curve.csv").exists()
+
+
+def test_checkpoint_of_a_different_config_is_refused(tiny_dataset, tmp_path):
+    train(config_for("bc", tiny_dataset), tmp_path / "run", progress=False)
+    with pytest.raises(RuntimeError, match="different run"):
+        train(config_for("bc", tiny_dataset, optim={"lr": 1e-3}), tmp_path / "run", progress=False)
