@@ -23,6 +23,8 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--task", required=True, help="MetaWorld v3 task, e.g. drawer-open-v3")
     p.add_argument("--dataset", required=True, help="dataset file made by make-data")
     p.add_argument("--seed", type=int, nargs="+", default=[1], help="one seed, or several to train as one ensemble")
+    p.add_argument("--query-size", type=int, nargs="+", default=None,
+                   help="preference queries per run (one value, or one per seed); default: the config's")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a config value, e.g. --set algo.lam=2 --set network.hidden=[64,64]")
 
@@ -30,12 +32,20 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
 def _run_configs(args) -> list[dict]:
     from ipl.config import build_run_config, parse_overrides
 
+    from ipl.config import ConfigError, deep_merge
+
     overrides = parse_overrides(args.overrides)
-    return [
-        build_run_config(args.hparams, args.method, task=args.task, dataset=args.dataset, seed=seed,
-                         variant=args.variant, overrides=overrides)
-        for seed in args.seed
-    ]
+    query_sizes = args.query_size or [None]
+    if len(query_sizes) == 1:
+        query_sizes = query_sizes * len(args.seed)
+    if len(query_sizes) != len(args.seed):
+        raise ConfigError(f"--query-size needs one value or one per seed ({len(args.seed)}), got {len(query_sizes)}")
+    configs = []
+    for seed, query_size in zip(args.seed, query_sizes):
+        run_overrides = overrides if query_size is None else deep_merge(overrides, {"data": {"query_size": query_size}})
+        configs.append(build_run_config(args.hparams, args.method, task=args.task, dataset=args.dataset,
+                                        seed=seed, variant=args.variant, overrides=run_overrides))
+    return configs
 
 
 def main(argv: list[str] | None = None) -> int:

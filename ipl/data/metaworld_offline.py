@@ -341,13 +341,17 @@ def _write_atomically(path: Path, steps: _StepArrays, episodes, preferences, att
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(handle)
     try:
+        # mkstemp makes the file private (0600); give the result the usual umask permissions.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)
         with h5py.File(temporary, "w", libver=_HDF5_LIBVER, track_order=False) as f:
             for key, value in attrs.items():
                 f.attrs[key] = value
             for key in ("observations", "actions", "next_observations", "rewards", "successes",
                         "terminals", "timeouts"):
                 data = getattr(steps, key)
-                # Fixed chunks and gzip: deterministic bytes, and ~half the size.
+                # Fixed chunks keep the bytes deterministic; gzip cuts the size about five-fold.
                 f.create_dataset(
                     key, data=data, chunks=(min(len(data), _ROWS_PER_CHUNK), *data.shape[1:]),
                     compression="gzip", compression_opts=4, shuffle=True, track_times=False,

@@ -1,0 +1,31 @@
+# ipl-repro: the IPL paper's MetaWorld experiments as one DAG.
+#   snakemake --cores 2 results/table6.csv                    (paper scale, the default)
+#   snakemake --cores 2 --config scale=quick results/table6.csv
+#   snakemake --cores 2 results/fig5.png
+# Experiments, scales and resources: config/config.yaml.  Profiles: workflow/profiles/.
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+configfile: "config/config.yaml"
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/data.smk"
+include: "workflow/rules/train.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        "results/table2.csv",
+        "results/table4.csv",
+        "results/table5.csv",
+        "results/table6.csv",
+        "results/controls.csv",
+        "results/fig5.png",
+        "results/fig6.png",

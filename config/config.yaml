@@ -1,0 +1,74 @@
+# The experiments of the suite, as data: the workflow expands them into training jobs.
+# Choose the scale on the command line:  snakemake --cores 2 --config scale=quick results/table6.csv
+# Validated against workflow/schemas/config.schema.yaml before any job runs.
+
+scale: paper          # paper | quick | smoke
+variant: paper        # paper (the paper's text) | official (the official code's values, ipl/configs/*.yaml)
+data_seed: 0          # seed of the regenerated MetaWorld datasets (one dataset per task, shared by all runs)
+
+scales:
+  paper:              # the paper's protocol (Appendix C, Table 5)
+    seeds: [1, 2, 3, 4, 5]
+    steps: 200000
+    eval_every: 2500
+    eval_episodes: 20
+    max_episode_steps: 500
+    group_size: 1     # runs per training process (1 = one job per run; >1 trains them as one ensemble)
+    data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
+  quick:              # a shorter protocol for one machine: 3 seeds, 50k steps, 10 eval episodes
+    seeds: [1, 2, 3]
+    steps: 50000
+    eval_every: 5000
+    eval_episodes: 10
+    max_episode_steps: 500
+    group_size: 12
+    data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
+  smoke:              # the whole DAG in minutes, for tests and CI; numbers mean nothing
+    seeds: [1, 2]
+    steps: 40
+    eval_every: 20
+    eval_episodes: 2
+    max_episode_steps: 20
+    group_size: 8
+    data: {profile: tiny, episodes_per_block: 2, episode_length: 60, pool_size: 4000}
+
+# One entry per paper artifact. `runs` lists (method, arch) pairs; `sweep` varies one algo key.
+experiments:
+  table6:             # parameter efficiency (Appendix D, Table 6)
+    hparams: metaworld
+    tasks: [button-press-v3, drawer-open-v3, sweep-into-v3, plate-slide-v3]
+    runs:
+      - {method: mr_iql, arch: 2x35}
+      - {method: mr_iql, arch: 2x64}
+      - {method: ipl_awac, arch: 2x64}
+    query_sizes: [500, 1000, 2000, 4000]
+  table2:             # data scaling (Table 2, Figure 5)
+    hparams: metaworld
+    tasks: [assembly-v3, button-press-v3, drawer-open-v3, plate-slide-v3, sweep-into-v3]
+    runs:
+      - {method: mr_iql, arch: 3x256}
+      - {method: ipl_iql, arch: 3x256}
+    query_sizes: [500, 1000, 2000, 4000]
+  fig6_lambda:        # IPL's sensitivity to λ (Figure 6, top row; MetaWorld panel)
+    hparams: metaworld
+    tasks: [drawer-open-v3]
+    runs: [{method: ipl_iql, arch: 3x256}]
+    query_sizes: [500]
+    sweep: {key: lam, values: [0.1, 0.5, 1.0, 2.0, 4.0]}
+  fig6_reward_steps:  # MR's sensitivity to the number of reward steps (Figure 6, bottom row)
+    hparams: metaworld
+    tasks: [drawer-open-v3]
+    runs: [{method: mr_iql, arch: 3x256}]
+    query_sizes: [500]
+    sweep: {key: reward_steps, values: [5000, 10000, 20000, 50000]}
+  controls:           # not in the paper: oracle reward and zero reward, beside the methods
+    hparams: metaworld
+    tasks: [assembly-v3, button-press-v3, drawer-open-v3, plate-slide-v3, sweep-into-v3]
+    runs:
+      - {method: oracle_iql, arch: 3x256}
+      - {method: zero_reward_iql, arch: 3x256}
+    query_sizes: [500]
+
+resources:            # per training job, for local scheduling and the SLURM profile
+  mem_mb: 2000
+  runtime_minutes: {paper: 240, quick: 90, smoke: 10}

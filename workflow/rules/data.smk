@@ -1,0 +1,23 @@
+# One MetaWorld dataset per task (and data profile), generated once and shared by every run.
+
+
+rule make_dataset:
+    output:
+        "results/data/{profile}/{task}-seed{seed}.h5",
+    log:
+        "results/logs/data/{profile}/{task}-seed{seed}.log",
+    benchmark:
+        "results/benchmarks/data/{profile}/{task}-seed{seed}.tsv"
+    wildcard_constraints:
+        task=r"[a-z\-]+-v3",
+        seed=r"\d+",
+    params:
+        data=lambda wc: next(s["data"] for s in config["scales"].values() if s["data"]["profile"] == wc.profile),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        "{PYTHON} -m ipl make-data --task {wildcards.task} --seed {wildcards.seed} --out {output}"
+        " --episodes-per-block {params.data[episodes_per_block]} --episode-length {params.data[episode_length]}"
+        " --pool-size {params.data[pool_size]} --no-progress > {log} 2>&1"
