@@ -15,10 +15,10 @@ scales:
     max_episode_steps: 500
     group_size: 1     # runs per training process (1 = one job per run; >1 trains them as one ensemble)
     data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
-  quick:              # a shorter protocol for one machine: 3 seeds, 50k steps, 10 eval episodes
+  quick:              # a shorter protocol for one machine: 3 seeds, 25k steps, 10 eval episodes
     seeds: [1, 2, 3]
-    steps: 50000
-    eval_every: 5000
+    steps: 25000
+    eval_every: 2500
     eval_episodes: 10
     max_episode_steps: 500
     group_size: 12

@@ -177,7 +177,8 @@ def plan_jobs(config: dict, scale: str | None = None) -> list[Job]:
         for start in range(0, len(runs), group_size):
             members = runs[start : start + group_size]
             first = members[0]
-            name = re.sub(r"[^A-Za-z0-9]+", "_", f"train_{scale}_{first.task}_{first.method}_{first.arch}_{first.variant}_{first.param}_{start // group_size}")
+            members_tag = f"q{first.query_size}_seed{first.seed}" + (f"_x{len(members)}" if len(members) > 1 else "")
+            name = re.sub(r"[^A-Za-z0-9]+", "_", f"train_{scale}_{first.task}_{first.method}_{first.arch}_{first.variant}_{first.param}_{members_tag}")
             overrides = run_overrides(config, first)
             overrides["data"].pop("query_size")
             jobs.append(Job(name, members, dataset_path(config, scale, first.task), overrides))

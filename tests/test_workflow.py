@@ -1,0 +1,123 @@
+"""The Snakemake workflow: job counts from the config, config errors before any job, the SLURM
+profile, and the real DAG end to end at smoke scale in a temporary folder."""
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def workdir_copy(tmp_path: Path) -> Path:
+    """A fresh copy of the workflow (Snakefile, workflow/, config/, ipl/configs via the package)."""
+    for name in ("Snakefile", "workflow", "config", "ipl"):
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, tmp_path / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy(source, tmp_path / name)
+    return tmp_path
+
+
+def snakemake(cwd: Path, *args: str, check=True) -> subprocess.CompletedProcess:
+    result = subprocess.run(SNAKEMAKE + list(args), cwd=cwd, capture_output=True, text=True, timeout=1800)
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
+    return result
+
+
+def job_counts(output: str) -> dict[str, int]:
+    counts = {}
+    for line in output.splitlines():
+        match = re.match(r"^(\S+)\s+(\d+)$", line.strip())
+        if match and match.group(1) != "total":
+            counts[match.group(1)] = int(match.group(2))
+    return counts
+
+
+def expected_runs(experiment: str, scale: str) -> int:
+    spec = CONFIG["experiments"][experiment]
+    sweep = len(spec.get("sweep", {}).get("values", [None]))
+    return len(spec["tasks"]) * len(spec["runs"]) * len(spec["query_sizes"]) * sweep * len(CONFIG["scales"][scale]["seeds"])
+
+
+@pytest.mark.parametrize("target, experiment", [("results/table6.csv", "table6"), ("results/table2.csv", "table2")])
+def test_paper_scale_dry_run_counts_one_training_job_per_run(tmp_path, target, experiment):
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "-n", target, "--config", "scale=paper")
+    counts = job_counts(out.stdout + out.stderr)
+    training = sum(n for rule, n in counts.items() if rule.startswith("train_"))
+    assert CONFIG["scales"]["paper"]["group_size"] == 1
+    assert training == expected_runs(experiment, "paper")  # 240 for Table 6, 200 for Table 2
+    assert counts["make_dataset"] == len(CONFIG["experiments"][experiment]["tasks"])
+
+
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (lambda c: c["experiments"]["table6"]["runs"].append({"method": "dqn", "arch": "2x64"}), "dqn"),
+        (lambda c: c["experiments"]["fig6_lambda"]["sweep"].update(values=[-1.0]), "fig6_lambda"),
+        (lambda c: c["experiments"]["table6"]["query_sizes"].append(20000), "experiments.table6.query_sizes"),
+        (lambda c: c.update(scale="huge"), "scale"),
+    ],
+    ids=["unknown-method", "negative-lambda", "query-size-over-pool", "unknown-scale"],
+)
+def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, edit, key):
+    cwd = workdir_copy(tmp_path)
+    config = yaml.safe_load((cwd / "config" / "config.yaml").read_text())
+    edit(config)
+    (cwd / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    result = snakemake(cwd, "--cores", "1", "results/table6.csv", check=False)
+    assert result.returncode != 0
+    assert key in result.stdout + result.stderr
+    assert not (cwd / "results").exists(), "a job ran before the config was rejected"
+
+
+def test_slurm_profile_builds_the_dag(tmp_path):
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "--executor", "slurm", "--workflow-profile", "workflow/profiles/slurm", "--dry-run",
+                    "results/table6.csv")
+    assert "train_" in out.stdout + out.stderr
+
+
+@pytest.mark.slow
+def test_smoke_dag_end_to_end(tmp_path):
+    cwd = workdir_copy(tmp_path)
+    targets = ["results/table6.csv", "results/fig5.png", "results/fig6.png", "results/table4.csv", "results/table5.csv"]
+    snakemake(cwd, "--cores", "2", *targets, "--config", "scale=smoke")
+
+    table6 = pd.read_csv(cwd / "results/table6.csv")
+    assert len(table6) == 48 and set(table6["scale"]) == {"smoke"}
+    assert table6[["task", "method", "arch", "query_size"]].drop_duplicates().shape[0] == 48
+    for column in ("paper_stat_mean", "final_mean", "iqm"):
+        assert table6[column].between(0, 100).all()
+    assert table6["paper_mean"].notna().all() and table6["paper_std"].notna().all()
+    assert (table6["n_seeds"] == len(CONFIG["scales"]["smoke"]["seeds"])).all()
+
+    for figure in ("fig5", "fig6"):
+        assert (cwd / f"results/{figure}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (cwd / f"results/{figure}.pdf").read_bytes()[:4] == b"%PDF"
+
+    from ipl.config import load_hparams, method_hparams
+
+    table5 = pd.read_csv(cwd / "results/table5.csv").set_index("parameter")
+    metaworld = load_hparams("metaworld")
+    assert table5.loc["algo.lam", "ipl_iql"] == str(method_hparams(metaworld, "ipl_iql")["algo"]["lam"])
+    assert table5.loc["algo.beta", "mr_iql"] == str(method_hparams(metaworld, "mr_iql")["algo"]["beta"])
+    table4 = pd.read_csv(cwd / "results/table4.csv")
+    lam = table4[(table4["method"] == "ipl_iql") & (table4["parameter"] == "algo.lam")].iloc[0]
+    assert (float(lam["Locomotion"]), float(lam["Robomimic"])) == (0.5, 4.0)
+    # Every training job left a benchmark file (the site reports CPU-hours from them).
+    assert list((cwd / "results/benchmarks/smoke/train").glob("*.tsv"))
+
+    # A second invocation has nothing to do.
+    again = snakemake(cwd, "--cores", "2", *targets, "--config", "scale=smoke", "-n")
+    assert "Nothing to be done" in again.stdout + again.stderr
