@@ -165,6 +165,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
         reference["task"], int(dataset.attrs["seed"]), schedule["eval_episodes"], len(configs),
         max_episode_steps=reference["eval"].get("max_episode_steps", 500),
         stop_on_success=reference["eval"]["stop_on_success"],
+        max_envs=reference["eval"].get("max_envs"),
     )
 
     for config, out_dir in zip(configs, out_dirs):
