@@ -15,12 +15,13 @@ scales:
     max_episode_steps: 500
     group_size: 1     # runs per training process (1 = one job per run; >1 trains them as one ensemble)
     data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
-  quick:              # a shorter protocol for one machine: 3 seeds, 25k steps, 10 eval episodes
+  quick:              # a shorter protocol for one machine: 3 seeds, 15k steps, 10 eval episodes
     seeds: [1, 2, 3]
-    steps: 25000
-    eval_every: 2500
+    steps: 15000
+    eval_every: 1500
     eval_episodes: 10
     max_episode_steps: 500
+    stop_on_success: true   # ends an episode at its first success: same success rate, cheaper (returns change)
     group_size: 12
     data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
   smoke:              # the whole DAG in minutes, for tests and CI; numbers mean nothing

@@ -122,7 +122,8 @@ def run_overrides(config: dict, run: Run) -> dict:
         "data": {"query_size": run.query_size},
         "schedule": {"steps": scale["steps"], "eval_every": scale["eval_every"],
                      "eval_episodes": scale["eval_episodes"], "checkpoint_every": scale["eval_every"]},
-        "eval": {"max_episode_steps": scale["max_episode_steps"]},
+        "eval": {"max_episode_steps": scale["max_episode_steps"],
+                 "stop_on_success": bool(scale.get("stop_on_success", False))},
     }
     if run.sweep_key is not None:
         overrides["algo"] = {run.sweep_key: run.sweep_value}

@@ -18,6 +18,7 @@ CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 
 def workdir_copy(tmp_path: Path) -> Path:
     """A fresh copy of the workflow (Snakefile, workflow/, config/, ipl/configs via the package)."""
+    tmp_path.mkdir(parents=True, exist_ok=True)
     for name in ("Snakefile", "workflow", "config", "ipl"):
         source = ROOT / name
         if source.is_dir():
@@ -121,3 +122,22 @@ def test_smoke_dag_end_to_end(tmp_path):
     # A second invocation has nothing to do.
     again = snakemake(cwd, "--cores", "2", *targets, "--config", "scale=smoke", "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_grouped_job_gives_the_curves_of_ungrouped_jobs(tmp_path):
+    """Runs trained as one ensemble job end with the per-seed curves of one job per run (equal
+    success; losses equal to float tolerance: batched kernels may round differently)."""
+    curves = {}
+    for group_size in (1, 8):
+        cwd = workdir_copy(tmp_path / f"group{group_size}")
+        config = yaml.safe_load((cwd / "config" / "config.yaml").read_text())
+        config["scales"]["smoke"]["group_size"] = group_size
+        (cwd / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+        targets = [f"results/runs/smoke/drawer-open-v3/ipl_iql-3x256/paper/lam1/q500/seed{s}/curve.csv" for s in (1, 2)]
+        out = snakemake(cwd, "--cores", "1", *targets, "--config", "scale=smoke")
+        counts = job_counts(out.stdout + out.stderr)
+        assert sum(n for rule, n in counts.items() if rule.startswith("train_")) == (2 if group_size == 1 else 1)
+        curves[group_size] = [pd.read_csv(cwd / t) for t in targets]
+    for alone, grouped in zip(curves[1], curves[8]):
+        pd.testing.assert_series_equal(alone["success_rate"], grouped["success_rate"])
+        pd.testing.assert_frame_equal(alone, grouped, rtol=1e-3, atol=1e-3)

@@ -25,6 +25,7 @@ properties:
         eval_episodes: {type: integer, minimum: 1}
         max_episode_steps: {type: integer, minimum: 1, maximum: 500}
         group_size: {type: integer, minimum: 1}
+        stop_on_success: {type: boolean}
         data:
           type: object
           additionalProperties: false

@@ -1,0 +1,1 @@
+"""The results site: results/ rendered into mkdocs-material sources (see ``ipl.site.render``)."""

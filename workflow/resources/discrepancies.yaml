@@ -1,0 +1,134 @@
+# Where the paper's text and the official code (jhejna/inverse-preference-learning) disagree, and what
+# this suite does. Rendered by the site's "Paper versus official code" page.
+# Source: /work/shared/reference/official-code.md (section numbers in `ref`).
+# `config` entries are looked up in ipl/configs/metaworld.yaml under the `paper` and `official`
+# variants, so the values shown on the site are the ones the jobs actually read.
+# `follows`: paper | official | both-variants (the variant switch decides) | neither.
+discrepancies:
+  - id: beta
+    topic: AWR inverse temperature β (MetaWorld)
+    paper: "Table 5: β = 4.0"
+    official: "every MetaWorld yaml sets 1/β = 0.3333, i.e. β = 3"
+    ref: "§5.4, §1.7"
+    follows: both-variants
+    config: [{method: ipl_iql, key: algo.beta}, {method: mr_iql, key: algo.beta}]
+  - id: expectile
+    topic: IQL expectile τ (MetaWorld)
+    paper: "Table 5: τ = 0.7"
+    official: "expectile 0.75"
+    ref: "§5.4, §9"
+    follows: both-variants
+    config: [{method: ipl_iql, key: algo.expectile}, {method: mr_iql, key: algo.expectile}]
+  - id: lam-iql
+    topic: IPL-IQL regulariser λ (MetaWorld)
+    paper: "Table 5: λ = 0.5"
+    official: "chi2_coeff = 3"
+    ref: "§1.6, §5.4"
+    follows: both-variants
+    config: [{method: ipl_iql, key: algo.lam}]
+  - id: lam-awac
+    topic: IPL-AWAC regulariser λ (Table 6)
+    paper: "Appendix D: λ = 0.5"
+    official: >-
+      the final runs (pre-release 8835cf1) scaled the regulariser by 1/(4·coeff) with coeff 4, an
+      effective λ = 1/16; the release multiplies by coeff (λ = 4, 64× stronger) and its yaml crashes
+    ref: "§2"
+    follows: both-variants
+    config: [{method: ipl_awac, key: algo.lam}]
+  - id: awac-critics
+    topic: IPL-AWAC critic ensemble
+    paper: >-
+      Appendix D: IPL-AWAC (2×64) has "almost exactly the same number of parameters" as MR (2×35),
+      which holds with one critic (14,021 vs 14,012 parameters)
+    official: "two critics in the final runs; one in the release yaml"
+    ref: "§2"
+    follows: both-variants
+    config: [{method: ipl_awac, key: network.n_critics}]
+  - id: update-order
+    topic: Update order within a step
+    paper: "Algorithm 2: Q, then V, then π"
+    official: "IPL-IQL: V, then Q, then π; MR: V, then π, then Q"
+    ref: "§1.3, §3.2"
+    follows: paper
+  - id: window-start
+    topic: Start of the sub-sampled window
+    paper: "Appendix A: start ~ Unif{0, …, k − s}"
+    official: "uniform over {0, …, k − s − 1} (one position fewer)"
+    ref: "§1.2, §4.3"
+    follows: paper
+  - id: label-returns
+    topic: Returns behind the synthetic preference labels
+    paper: "Appendix C: undiscounted sums of the ground-truth reward"
+    official: "discounted sums with γ = 0.99"
+    ref: "§4.2"
+    follows: paper
+  - id: label-ties
+    topic: Ties between the two segments' returns
+    paper: "Appendix C: y from Σ r(σ¹) > Σ r(σ²); ties are not discussed"
+    official: "strict comparison: ties are labelled 0, never 0.5"
+    ref: "§4.2"
+    follows: neither
+    suite: "ties get the soft label 0.5"
+  - id: episode-end
+    topic: Length of the dataset's episodes
+    paper: "Appendix C: 500-step episodes, 400 episodes = 200,000 steps"
+    official: "an episode also ends after 25 cumulative success steps"
+    ref: "§4.1"
+    follows: paper
+  - id: other-task
+    topic: The "different task" block of the dataset
+    paper: "Appendix C: the ground-truth policy of a different task"
+    official: "a task drawn per episode, unseeded, from all 50 tasks (the target task included)"
+    ref: "§4.1"
+    follows: neither
+    suite: "drawn per episode, seeded, from the 49 other v3 tasks"
+  - id: data-seed
+    topic: Seeding of the dataset generation
+    paper: "not stated"
+    official: "unseeded; the recording and evaluation envs both use seed 0"
+    ref: "§4.1, §9"
+    follows: neither
+    suite: "every draw comes from the data seed; evaluation episodes use a separate stream"
+  - id: no-offline-data
+    topic: Unlabelled offline data D_o on MetaWorld
+    paper: "Appendix C: train on the preference data only"
+    official: "EmptyDataset (its replay batch size 256 is inert)"
+    ref: "§1.2, §9"
+    follows: paper
+  - id: twin-critics
+    topic: Critic ensemble of IQL-based methods
+    paper: "not stated"
+    official: "two critics, min for targets and advantages; one value net"
+    ref: "§1.1, §9"
+    follows: official
+  - id: target-clipping
+    topic: Clipping of V(s′) in the implied reward
+    paper: "not stated"
+    official: "off for MetaWorld (on for D4RL and RoboMimic)"
+    ref: "§1.4"
+    follows: official
+  - id: mr-schedule
+    topic: MR's reward-model schedule
+    paper: "r_θ steps 20k (Table 5); not said whether before or during IQL"
+    official: "the reward net trains concurrently with IQL for the first 20k steps, then freezes"
+    ref: "§3.1"
+    follows: official
+  - id: cosine
+    topic: Actor learning-rate schedule
+    paper: "not stated"
+    official: "cosine decay for MR and oracle IQL, none for IPL"
+    ref: "§3.2, §9"
+    follows: official
+  - id: awr-clip
+    topic: AWR weight clip and target update
+    paper: "not stated"
+    official: "weights min(exp(β·A), 100); Polyak averaging with 0.005"
+    ref: "§1.7, §5.1"
+    follows: official
+  - id: oracle
+    topic: Oracle-reward IQL on MetaWorld
+    paper: "not run"
+    official: "no MetaWorld oracle config"
+    ref: "§3.3"
+    follows: neither
+    suite: "oracle-reward and zero-reward IQL are run as controls (not paper artifacts)"

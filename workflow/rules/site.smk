@@ -1,0 +1,68 @@
+# The results site: results/ -> jinja2 pages in site/ (mkdocs sources) -> `mkdocs build --strict`
+# into site_html/.   snakemake --cores 2 site
+import hashlib
+import os
+from pathlib import Path
+
+from ipl.site.render import file_scale, result_files
+
+SITE_TEMPLATES = "workflow/templates"
+
+
+def _site_results():
+    """Existing result files, split into those made at this run's scale and the rest.
+
+    Only the former are declared as inputs: declaring a file made at another scale would make
+    Snakemake rebuild it from this scale's (missing) runs, i.e. retrain. A missing file is not an
+    input either, so building the site never trains; its page says "not yet" instead."""
+    same, other = [], []
+    for path in result_files(config):
+        if not os.path.exists(path):
+            continue
+        scale = file_scale(Path(path)) if path.endswith(".csv") else None
+        if path.startswith("results/fig"):  # a figure has the scale of the curves it is drawn from
+            curves = {"fig5": ["table2"], "fig6": ["fig6_lambda", "fig6_reward_steps"]}.get(Path(path).stem, [])
+            scales = {file_scale(Path(f"results/curves/{c}.csv")) for c in curves if os.path.exists(f"results/curves/{c}.csv")}
+            scale = ",".join(sorted(s for s in scales if s)) or None
+        (same if scale in (None, SCALE) else other).append(path)
+    return same, other
+
+
+def _fingerprint(paths):
+    """Content hash of the files read but not declared, so the site still rebuilds when they change."""
+    digest = hashlib.sha256()
+    for path in sorted(paths):
+        digest.update(path.encode() + b"\0" + Path(path).read_bytes())
+    return digest.hexdigest()
+
+
+rule site_pages:
+    input:
+        results=lambda wc: _site_results()[0],
+        templates=sorted(str(p) for p in Path(SITE_TEMPLATES).iterdir()),
+        renderer="ipl/site/render.py",
+        paper="workflow/resources/paper_results.csv",
+        discrepancies="workflow/resources/discrepancies.yaml",
+        hparams=["ipl/configs/metaworld.yaml", "ipl/configs/d4rl.yaml", "ipl/configs/robomimic.yaml"],
+    output:
+        docs=directory("site"),
+    params:
+        templates=SITE_TEMPLATES,
+        other_scale=lambda wc: _fingerprint(_site_results()[1]),
+    log:
+        "results/logs/site/pages.log",
+    script:
+        "../scripts/render_site.py"
+
+
+rule site:
+    input:
+        docs="site",
+        mkdocs="mkdocs.yml",
+    output:
+        directory("site_html"),
+    log:
+        "results/logs/site/mkdocs.log",
+    shell:
+        "NO_MKDOCS_2_WARNING=1 {PYTHON} -m mkdocs build --strict --config-file {input.mkdocs}"
+        " --site-dir {output} > {log} 2>&1"
