@@ -19,7 +19,6 @@ run's curve is the one it would have alone.
 from __future__ import annotations
 
 import csv
-import hashlib
 import io
 import json
 import math
@@ -36,7 +35,7 @@ from ipl.algos import make_agent
 from ipl.config import save_config, validate_run_config
 from ipl.data.windows import PreferenceWindowSampler, segments_from_pool
 from ipl.evaluation import MetaWorldEvaluator
-from ipl.utils import atomic_path, atomic_write_text, git_revision, machine_info, package_versions
+from ipl.utils import atomic_path, atomic_write_text, file_sha256, git_revision, machine_info, package_versions
 
 CHECKPOINT_VERSION = 1
 # Config keys that may differ between runs trained as one ensemble.
@@ -64,14 +63,6 @@ def check_groupable(configs: list[dict]) -> None:
         if other != reference:
             differing = sorted(".".join(k) for k in set(reference) ^ set(other) | {k for k in reference if reference.get(k) != other.get(k)})
             raise ValueError(f"runs cannot train as one ensemble: their configs differ in {', '.join(differing)}")
-
-
-def file_sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            digest.update(chunk)
-    return digest.hexdigest()
 
 
 def load_preference_data(config: dict):
@@ -250,8 +241,8 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
     revision = git_revision(Path(__file__).parent)
     dataset_sha = file_sha256(Path(reference["dataset"]))
     for run, (config, out_dir) in enumerate(zip(configs, out_dirs)):
-        torch.save({k: v[run].clone() for k, v in agent.actor.state_dict().items()}, out_dir / "policy.pt.tmp")
-        Path(out_dir / "policy.pt.tmp").replace(out_dir / "policy.pt")
+        with atomic_path(out_dir / "policy.pt") as tmp:
+            torch.save({k: v[run].clone() for k, v in agent.actor.state_dict().items()}, tmp)
         meta = {
             "method": config["method"], "task": config["task"], "seed": config["seed"],
             "query_size": config["data"]["query_size"], "variant": config["variant"],

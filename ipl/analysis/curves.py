@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from ipl.utils import atomic_path
 
 # Metadata every record must carry; together with the optional keys they identify a run.
 REQUIRED_RECORD_KEYS = ("experiment", "task", "method", "arch", "query_size", "seed", "path")
@@ -135,20 +136,9 @@ def read_long_csv(path: str | os.PathLike) -> pd.DataFrame:
 
 def atomic_write_csv(df: pd.DataFrame, path: str | os.PathLike) -> Path:
     """Write ``df`` as CSV via a temporary file in the target folder, so readers never see half a file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", newline="") as stream:
-            df.to_csv(stream, index=False)
-        # mkstemp creates 0600 files; published tables should be world-readable.
-        os.chmod(tmp_name, 0o644)
-        os.replace(tmp_name, path)
-    except BaseException:
-        if os.path.exists(tmp_name):
-            os.unlink(tmp_name)
-        raise
-    return path
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, index=False)
+    return Path(path)
 
 
 def write_long_csv(df: pd.DataFrame, path: str | os.PathLike) -> Path:

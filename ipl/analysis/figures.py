@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import re
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -23,6 +22,8 @@ import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import FuncFormatter  # noqa: E402
+
+from ipl.utils import atomic_path  # noqa: E402
 
 PNG_DPI = 150
 PANEL_SIZE = (3.0, 2.2)  # inches, close to the official plotter's 3x2 default
@@ -62,17 +63,8 @@ def _save(fig, out_png, out_pdf) -> tuple[Path, Path]:
         # No creation date, so re-rendering the same data gives the same bytes.
         (out_pdf, "pdf", {"metadata": {"CreationDate": None}}),
     ):
-        target.parent.mkdir(parents=True, exist_ok=True)
-        handle, tmp_name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=f".{fmt}")
-        os.close(handle)
-        try:
-            fig.savefig(tmp_name, format=fmt, bbox_inches="tight", **extra)
-            os.chmod(tmp_name, 0o644)  # mkstemp files are 0600; figures are published
-            os.replace(tmp_name, target)
-        except BaseException:
-            if os.path.exists(tmp_name):
-                os.unlink(tmp_name)
-            raise
+        with atomic_path(target) as tmp:
+            fig.savefig(tmp, format=fmt, bbox_inches="tight", **extra)
     return out_png, out_pdf
 
 

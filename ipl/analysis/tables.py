@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ipl.config import deep_merge
+
 from .curves import atomic_write_csv
 from .stats import CELL_STAT_COLUMNS, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, cell_table
 
@@ -286,16 +288,6 @@ def format_hyperparameter(key: str, value) -> str:
     return _format_scalar(value)
 
 
-def _deep_merge(base: Mapping, override: Mapping) -> dict:
-    merged = dict(base)
-    for key, value in override.items():
-        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
-            merged[key] = _deep_merge(merged[key], value)
-        else:
-            merged[key] = value
-    return merged
-
-
 def _ordered_keys(keys: Sequence[str]) -> list[str]:
     known = [k for k in HYPERPARAMETER_LABELS if k in keys]
     return known + [k for k in keys if k not in HYPERPARAMETER_LABELS]
@@ -342,7 +334,7 @@ def hyperparameter_table(hparams: Mapping, columns: Sequence[str] | Mapping[str,
     chosen = _method_columns(hparams, columns)
     if chosen:
         flat_columns = {
-            header: flatten_config(_deep_merge(common, methods[method] or {})) for method, header in chosen.items()
+            header: flatten_config(deep_merge(common, methods[method] or {})) for method, header in chosen.items()
         }
     else:
         flat_columns = {"value": flatten_config(common)}
@@ -364,7 +356,7 @@ def hyperparameter_table_by_benchmark(configs: Mapping[str, Mapping], method: st
         if method not in methods:
             raise ValueError(f"config for {header!r} has no method {method!r}; it has {list(methods)}")
         common = config.get("common") or {}
-        flat_columns[header] = flatten_config(_deep_merge(common, methods[method] or {}))
+        flat_columns[header] = flatten_config(deep_merge(common, methods[method] or {}))
         common_sets.append(set(flatten_config(common)))
     common_keys = set.intersection(*common_sets) if common_sets else set()
     table = _table_from_columns(flat_columns, common_keys)

@@ -7,8 +7,6 @@ docs_notes/metaworld_data.md and in the root attributes of every file.
 
 from __future__ import annotations
 
-import os
-import tempfile
 import warnings
 from dataclasses import dataclass, field
 from importlib.metadata import version
@@ -20,6 +18,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ipl.data.errors import DatasetError
+from ipl.utils import atomic_path
 from ipl.envs.metaworld import (
     ALL_TASKS,
     DATA_STREAM,
@@ -336,15 +335,8 @@ def generate_metaworld_dataset(
 
 
 def _write_atomically(path: Path, steps: _StepArrays, episodes, preferences, attrs) -> None:
-    """Write to a temporary file beside `path`, fsync, then rename over it."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
-    try:
-        # mkstemp makes the file private (0600); give the result the usual umask permissions.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)
+    """Write to a temporary file beside `path`, then rename it into place (ipl.utils.atomic_path)."""
+    with atomic_path(path) as temporary:
         with h5py.File(temporary, "w", libver=_HDF5_LIBVER, track_order=False) as f:
             for key, value in attrs.items():
                 f.attrs[key] = value
@@ -363,17 +355,6 @@ def _write_atomically(path: Path, steps: _StepArrays, episodes, preferences, att
             preference_group = f.create_group("preferences", track_times=False)
             for key, value in preferences.items():
                 preference_group.create_dataset(key, data=value, track_times=False)
-        with open(temporary, "rb+") as written:
-            os.fsync(written.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    directory = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(directory)  # make the rename itself durable
-    finally:
-        os.close(directory)
 
 
 # --------------------------------------------------------------------------------------------

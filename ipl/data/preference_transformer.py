@@ -11,7 +11,6 @@ The SHA-256 of every file the project knows is kept in ``checksums/preference_tr
 
 from __future__ import annotations
 
-import hashlib
 import zipfile
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from ipl.data.errors import DatasetError
 from ipl.data.windows import PreferenceSegments
+from ipl.utils import file_sha256 as sha256
 
 CHECKSUMS = Path(__file__).parent / "checksums" / "preference_transformer.sha256"
 RELEASE_URL = "https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/preference_transformer"
@@ -34,14 +34,6 @@ def known_checksums() -> dict[str, str]:
             digest, name = line.split()
             sums[name.removeprefix("./")] = digest
     return sums
-
-
-def sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def load_preference_transformer(path: str | Path, *, expected_sha256: str | None = None) -> PreferenceSegments:
