@@ -186,7 +186,9 @@ def projections(updates: list[dict], evals: dict[str, dict]) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=60)
-    parser.add_argument("--members", type=int, default=5, help="runs per batched ensemble (seeds of one cell)")
+    parser.add_argument("--members", type=int, default=20,
+                        help="runs per batched ensemble for the small nets (Table 6: 5 seeds x 4 query sizes)")
+    parser.add_argument("--members-large", type=int, default=5, help="runs per ensemble for the 3x256 nets")
     parser.add_argument("--out", default=str(ROOT / "results" / "bench"))
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -197,9 +199,11 @@ def main() -> None:
         updates = []
         for method, hidden in (("ipl_awac", [64, 64]), ("mr_iql", [64, 64]), ("mr_iql", [35, 35]),
                                ("ipl_iql", [256, 256, 256]), ("mr_iql", [256, 256, 256])):
-            repeats = args.repeats if hidden[0] < 256 else max(5, args.repeats // 4)
-            updates.append(update_rates(dataset, method, hidden, args.members, repeats))
-            print(f"update {method:9s} {updates[-1]['arch']:6s}: ensemble of {args.members} is "
+            small = hidden[0] < 256
+            repeats = args.repeats if small else max(5, args.repeats // 4)
+            members = args.members if small else args.members_large
+            updates.append(update_rates(dataset, method, hidden, members, repeats))
+            print(f"update {method:9s} {updates[-1]['arch']:6s}: ensemble of {members} is "
                   f"{updates[-1]['speedup']:.2f}x the naive loop's seed-steps/s", flush=True)
         flops = flop_rate(dataset, max(5, args.repeats // 4))
         print(f"3x256 update: {flops['update_gflops_per_s']:.1f} GFLOP/s = {flops['fraction_of_matmul_rate']:.0%} "
@@ -221,7 +225,7 @@ def main() -> None:
         "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "torch_threads": 1,
                     "load_average_at_end": os.getloadavg()},
         "versions": package_versions(),
-        "members": args.members, "updates": updates, "flops": flops, "evaluation": evals,
+        "members": {"small_nets": args.members, "3x256": args.members_large}, "updates": updates, "flops": flops, "evaluation": evals,
         "projected_paper_scale": projected, "memory": memory,
     }
     out = Path(args.out)

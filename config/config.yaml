@@ -5,6 +5,7 @@
 scale: paper          # paper | quick | smoke
 variant: paper        # paper (the paper's text) | official (the official code's values, ipl/configs/*.yaml)
 data_seed: 0          # seed of the regenerated MetaWorld datasets (one dataset per task, shared by all runs)
+# group_size: 20      # uncomment (or --config group_size=20) to train that many runs per job at any scale
 
 scales:
   paper:              # the paper's protocol (Appendix C, Table 5)

@@ -169,7 +169,8 @@ def plan_jobs(config: dict, scale: str | None = None) -> list[Job]:
     for experiment in config["experiments"]:
         for run in experiment_runs(config, experiment, scale):
             unique.setdefault(run.run_dir, run)
-    group_size = int(config["scales"][scale]["group_size"])
+    # A top-level `group_size` (e.g. --config group_size=20) overrides the scale's.
+    group_size = int(config.get("group_size") or config["scales"][scale]["group_size"])
     by_key: dict[tuple, list[Run]] = {}
     for run in sorted(unique.values(), key=lambda r: (r.group_key.__repr__(), r.query_size, r.seed)):
         by_key.setdefault(run.group_key, []).append(run)

@@ -130,6 +130,16 @@ def fmt_steps(value) -> str:
     return f"{value / 1000:g}k" if value >= 1000 else str(value)
 
 
+def fmt_when(value) -> str:
+    """ISO timestamp -> "2026-01-31 12:34" (UTC as recorded)."""
+    if not value:
+        return "—"
+    try:
+        return datetime.fromisoformat(str(value)).astimezone(timezone.utc).strftime("%Y-%m-%d %H:%M")
+    except ValueError:
+        return str(value)
+
+
 def fmt_general(value) -> str:
     return MISSING if _missing(value) else f"{float(value):g}"
 
@@ -349,6 +359,9 @@ def scale_description(config: dict, scale: str) -> dict:
             departures.append(f"{len(spec['seeds'])} seeds (paper: {len(paper['seeds'])})")
         if data != paper["data"]:
             departures.append("smaller datasets than the paper's")
+        if spec.get("stop_on_success", False) != paper.get("stop_on_success", False):
+            departures.append("evaluation episodes end at the first success" if spec.get("stop_on_success")
+                              else "evaluation episodes run their full length")
     level = {"paper": "success", "smoke": "danger"}.get(scale, "warning")
     return {"name": scale, "level": level, "summary": summary, "departures": departures}
 
@@ -414,7 +427,7 @@ def run_protocol(runs: list[dict]) -> dict:
     join = lambda values: ", ".join(str(v) for v in values) if values else "—"
     return {
         "tasks": join(_values(done, lambda r: r["task"])),
-        "methods": join(_values(done, lambda r: f"{method_label(r['method'])} ({r['arch']})")),
+        "methods": join(_values(done, lambda r: f"{method_label(r['method'])} {r['arch']}")),
         "query_sizes": join(sorted(_values(done, lambda r: int(r["query_size"])))),
         "seeds": join(sorted(_values(done, lambda r: int(r["seed"])))),
         "steps": join([f"{int(v):,}" for v in _values(done, lambda r: r["meta"]["steps"]) if v is not None]),
@@ -572,7 +585,7 @@ def environment(templates: Path) -> jinja2.Environment:
                              keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True,
                              autoescape=False)
     env.filters.update(num=fmt, pm=fmt_pm, signed=fmt_signed, steps=fmt_steps, int=fmt_int, hours=fmt_hours,
-                       method=method_label, rev=short_rev, missing=_missing, g=fmt_general)
+                       method=method_label, rev=short_rev, missing=_missing, g=fmt_general, when=fmt_when)
     env.tests["missing"] = _missing
     env.globals.update(paper_url=PAPER_URL, MISSING=MISSING)
     return env

@@ -12,6 +12,10 @@ properties:
   data_seed:
     type: integer
     minimum: 0
+  group_size:
+    type: integer
+    minimum: 1
+    description: runs per training job for every scale (overrides scales.<scale>.group_size)
   scales:
     type: object
     additionalProperties:
