@@ -30,3 +30,24 @@ def tiny_metaworld(tiny_metaworld_path):
     from ipl.data.metaworld_offline import load_metaworld_dataset
 
     return load_metaworld_dataset(tiny_metaworld_path)
+
+
+# Every smoke-scale artifact the DAG makes; the site tests and the end-to-end workflow test share one run.
+SMOKE_TARGETS = (
+    "results/table6.csv", "results/table2.csv", "results/controls.csv", "results/fig5.png", "results/fig6.png",
+    "results/fig6_lambda.csv", "results/fig6_reward_steps.csv", "results/table4.csv", "results/table5.csv",
+)
+
+
+@pytest.fixture(scope="session")
+def smoke_workdir(tmp_path_factory):
+    """A temporary copy of the workflow in which the smoke DAG has run once (a few minutes on 2 cores)."""
+    import shutil
+    from pathlib import Path
+
+    from test_workflow import snakemake, workdir_copy
+
+    cwd = workdir_copy(tmp_path_factory.mktemp("smoke_dag"))
+    shutil.copy(Path(__file__).resolve().parents[1] / "mkdocs.yml", cwd / "mkdocs.yml")  # for the site tests
+    snakemake(cwd, "--cores", "2", *SMOKE_TARGETS, "--config", "scale=smoke")
+    return cwd

@@ -90,10 +90,9 @@ def test_slurm_profile_builds_the_dag(tmp_path):
 
 
 @pytest.mark.slow
-def test_smoke_dag_end_to_end(tmp_path):
-    cwd = workdir_copy(tmp_path)
+def test_smoke_dag_end_to_end(smoke_workdir):
+    cwd = smoke_workdir  # the smoke DAG ran once for the whole session (tests/conftest.py)
     targets = ["results/table6.csv", "results/fig5.png", "results/fig6.png", "results/table4.csv", "results/table5.csv"]
-    snakemake(cwd, "--cores", "2", *targets, "--config", "scale=smoke")
 
     table6 = pd.read_csv(cwd / "results/table6.csv")
     assert len(table6) == 48 and set(table6["scale"]) == {"smoke"}

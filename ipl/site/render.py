@@ -152,7 +152,9 @@ def fmt_hours(seconds) -> str:
     if _missing(seconds):
         return "—"
     hours = float(seconds) / 3600
-    return f"{hours:.2f}" if hours < 10 else f"{hours:.1f}"
+    if hours == 0:
+        return "0"
+    return f"{hours:.3f}" if hours < 0.1 else f"{hours:.2f}" if hours < 10 else f"{hours:.1f}"
 
 
 def method_label(method: str) -> str:
@@ -230,6 +232,9 @@ class Evidence:
             done = meta is not None and (folder / "curve.csv").is_file()
             self._runs[run_dir] = {**record, "run_dir": run_dir, "done": done, "meta": meta or {},
                                    "config": _read_yaml(folder / "config.yaml") or {}}
+        else:  # a run shared by two experiments: keep the swept value whichever record names it
+            cached = self._runs[run_dir]
+            cached.update({k: v for k, v in record.items() if cached.get(k) is None and v is not None})
         return self._runs[run_dir]
 
     def runs(self, experiments, scale: str, variant: str) -> list[dict]:
@@ -245,7 +250,7 @@ class Evidence:
 
     def pick_variant(self, experiments, scale: str, hint: str | None = None) -> str:
         """The variant whose runs exist (the curves CSV's ``variant`` column wins when present)."""
-        if hint:
+        if hint in self.variants():  # a mixed or unknown hint ("paper,official") is ignored
             return hint
         counts = {v: sum(r["done"] for r in self.runs(experiments, scale, v)) for v in self.variants()}
         preferred = self.config.get("variant", "paper")
@@ -470,14 +475,14 @@ def official_code_context(root: Path, discrepancies_file: Path, statuses: list[d
     for item in spec:
         values = []
         for ref in item.get("config") or []:
-            paper = method_hparams(hparams, ref["method"], "paper")
-            official = method_hparams(hparams, ref["method"], "official")
-            get = lambda values_, dotted: _dig(values_, dotted)
-            values.append({"method": method_label(ref["method"]), "key": ref["key"],
-                           "paper": get(paper, ref["key"]), "official": get(official, ref["key"])})
-            covered.add((ref["method"], ref["key"]))
+            method = ref.get("method")
+            probe = method or next(iter(hparams["methods"]))  # a common key: any method shows it
+            values.append({"method": method_label(method) if method else "all methods", "key": ref["key"],
+                           "paper": _dig(method_hparams(hparams, probe, "paper"), ref["key"]),
+                           "official": _dig(method_hparams(hparams, probe, "official"), ref["key"])})
+            covered.update((m, ref["key"]) for m in ([method] if method else hparams["methods"]))
         entries.append({**item, "values": values})
-    # Any key the official variant changes that no entry explains is still listed.
+    # A key the official variant changes that no entry explains is still listed, so none goes unseen.
     unexplained = []
     variant = (hparams.get("variants") or {}).get("official") or {}
     for method in hparams["methods"]:
@@ -641,7 +646,8 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
 
     common = {"statuses": statuses, "by_id": by_id, "built_utc": built_utc, "config": config,
               "scales": {name: scale_description(config, name) for name in config["scales"]},
-              "bootstrap": {"seed": DEFAULT_BOOTSTRAP_SEED, "n_resamples": DEFAULT_N_RESAMPLES}}
+              "bootstrap": {"seed": DEFAULT_BOOTSTRAP_SEED, "n_resamples": DEFAULT_N_RESAMPLES},
+              "scales_text": "; ".join(f"{s['title']}: `{s['scale']}`" for s in statuses if s["done"])}
     written = []
 
     def write(page: str, template: str, **context):
@@ -684,13 +690,12 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
 
     write("official-code.md", "official_code.md.j2",
           **official_code_context(root, discrepancies, statuses))
-    datasets = {}
-    for status in statuses:
-        for dataset in status["datasets"]:
-            entry = datasets.setdefault(dataset["path"], {**dataset, "artifacts": []})
-            entry["artifacts"].append(status["title"])
+    unique_runs = list({r["run_dir"]: r for s in statuses for r in s["runs"] if r["done"]}.values())
+    datasets = _datasets(root, unique_runs)
+    for dataset in datasets:
+        dataset["artifacts"] = [s["title"] for s in statuses if any(d["path"] == dataset["path"] for d in s["datasets"])]
     write("provenance.md", "provenance.md.j2", versions=_versions(statuses), downloads=downloads,
-          datasets=sorted(datasets.values(), key=lambda d: d["path"]),
+          datasets=datasets,
           seeds={s["id"]: _values(s["runs"], lambda r: int(r["seed"])) for s in statuses if s["done"]},
           data_seed=config["data_seed"], n_runs=n_runs)
     return written

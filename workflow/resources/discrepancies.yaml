@@ -2,7 +2,8 @@
 # this suite does. Rendered by the site's "Paper versus official code" page.
 # Source: /work/shared/reference/official-code.md (section numbers in `ref`).
 # `config` entries are looked up in ipl/configs/metaworld.yaml under the `paper` and `official`
-# variants, so the values shown on the site are the ones the jobs actually read.
+# variants, so the values shown on the site are the ones the jobs actually read; an entry without
+# `method` is a common key (every method).
 # `follows`: paper | official | both-variants (the variant switch decides) | neither.
 discrepancies:
   - id: beta
@@ -11,14 +12,14 @@ discrepancies:
     official: "every MetaWorld yaml sets 1/β = 0.3333, i.e. β = 3"
     ref: "§5.4, §1.7"
     follows: both-variants
-    config: [{method: ipl_iql, key: algo.beta}, {method: mr_iql, key: algo.beta}]
+    config: [{key: algo.beta}]
   - id: expectile
     topic: IQL expectile τ (MetaWorld)
     paper: "Table 5: τ = 0.7"
     official: "expectile 0.75"
     ref: "§5.4, §9"
     follows: both-variants
-    config: [{method: ipl_iql, key: algo.expectile}, {method: mr_iql, key: algo.expectile}]
+    config: [{key: algo.expectile}]
   - id: lam-iql
     topic: IPL-IQL regulariser λ (MetaWorld)
     paper: "Table 5: λ = 0.5"

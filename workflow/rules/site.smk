@@ -7,6 +7,8 @@ from pathlib import Path
 from ipl.site.render import file_scale, result_files
 
 SITE_TEMPLATES = "workflow/templates"
+ALWAYS = ["results/table4.csv", "results/table5.csv"]  # rendered from the configs: cheap, never trains
+FIGURE_CURVES = {"fig5": ["table2"], "fig6": ["fig6_lambda", "fig6_reward_steps"]}  # as in figures.smk
 
 
 def _site_results():
@@ -14,17 +16,20 @@ def _site_results():
 
     Only the former are declared as inputs: declaring a file made at another scale would make
     Snakemake rebuild it from this scale's (missing) runs, i.e. retrain. A missing file is not an
-    input either, so building the site never trains; its page says "not yet" instead."""
-    same, other = [], []
+    input either, so building the site never trains; its page says "not yet" instead. Tables 4 and
+    5 come from the configs and are always inputs."""
+    same, other = list(ALWAYS), []
     for path in result_files(config):
-        if not os.path.exists(path):
+        if path in ALWAYS or not os.path.exists(path):
             continue
-        scale = file_scale(Path(path)) if path.endswith(".csv") else None
-        if path.startswith("results/fig"):  # a figure has the scale of the curves it is drawn from
-            curves = {"fig5": ["table2"], "fig6": ["fig6_lambda", "fig6_reward_steps"]}.get(Path(path).stem, [])
-            scales = {file_scale(Path(f"results/curves/{c}.csv")) for c in curves if os.path.exists(f"results/curves/{c}.csv")}
+        if path.endswith(".csv"):
+            scale = file_scale(Path(path))
+        else:  # a figure has the scale of the curves it is drawn from
+            curves = [f"results/curves/{c}.csv" for c in FIGURE_CURVES[Path(path).stem]]
+            scales = {file_scale(Path(c)) for c in curves if os.path.exists(c)}
             scale = ",".join(sorted(s for s in scales if s)) or None
-        (same if scale in (None, SCALE) else other).append(path)
+        # An unknown scale (no runs, or a figure without its curves) is not declared either.
+        (same if scale == SCALE else other).append(path)
     return same, other
 
 

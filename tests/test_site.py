@@ -1,0 +1,383 @@
+"""The results site: built by the DAG with `mkdocs build --strict` from the smoke results in a temporary
+copy, every Table 6 cell on its page, nothing loaded from outside the site, and a real browser
+(headless Chromium over a 127.0.0.1 static server) that loads every page, decodes every image and
+navigates to every table and figure page."""
+
+import functools
+import http.server
+import os
+import re
+import shutil
+import threading
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import urljoin, urlparse
+
+import pandas as pd
+import pytest
+
+from ipl.site.render import ARTIFACTS, fmt_pm
+from test_workflow import job_counts, snakemake
+
+CHROMIUM = "/usr/bin/chromium"
+CHROMEDRIVER = "/usr/bin/chromedriver"
+SITE_NAME = "IPL reproduction"
+# Every table and figure page the navigation must reach.
+ARTIFACT_PAGES = sorted(a.page.replace(".md", ".html") for a in ARTIFACTS if a.page)
+
+
+@pytest.fixture(scope="module")
+def site(smoke_workdir):
+    """The smoke workdir after `snakemake --cores 2 site`; returns the built HTML folder."""
+    snakemake(smoke_workdir, "--cores", "2", "site", "--config", "scale=smoke")
+    return smoke_workdir / "site_html"
+
+
+class _Page(HTMLParser):
+    """Collects the resource URLs, the links and the Table cells of one HTML page."""
+
+    # Attributes that make the browser fetch something (an <a href> is a link, not a resource).
+    RESOURCE_ATTRS = {"script": ("src",), "img": ("src", "srcset"), "source": ("src", "srcset"),
+                      "link": ("href",), "iframe": ("src",), "video": ("src", "poster"), "audio": ("src",),
+                      "embed": ("src",), "object": ("data",), "input": ("src",), "track": ("src",)}
+
+    def __init__(self):
+        super().__init__()
+        self.resources, self.links, self.styles = [], [], []
+        self.cells: dict[str, list[tuple[str, str]]] = {}
+        self._row = None
+        self._cell = None
+        self._in_style = False
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        for name in self.RESOURCE_ATTRS.get(tag, ()):
+            if attrs.get(name):
+                values = [v.strip().split()[0] for v in attrs[name].split(",") if v.strip()] if name == "srcset" \
+                    else [attrs[name]]
+                self.resources += [(tag, v) for v in values]
+        if tag == "a" and attrs.get("href"):
+            self.links.append(attrs["href"])
+        if attrs.get("style"):
+            self.styles.append(attrs["style"])
+        if tag == "style":
+            self._in_style = True
+        if tag == "tr" and "data-cell" in attrs:
+            self._row = attrs["data-cell"]
+            self.cells[self._row] = []
+        if tag == "td" and self._row is not None:
+            self._cell = [attrs.get("class") or "", ""]
+
+    def handle_endtag(self, tag):
+        if tag == "style":
+            self._in_style = False
+        if tag == "td" and self._cell is not None:
+            self.cells[self._row].append((self._cell[0], " ".join(self._cell[1].split())))
+            self._cell = None
+        if tag == "tr":
+            self._row = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell[1] += data
+        if self._in_style:
+            self.styles.append(data)
+
+
+def parse(path: Path) -> _Page:
+    page = _Page()
+    page.feed(path.read_text(encoding="utf-8"))
+    return page
+
+
+def is_external(url: str) -> bool:
+    return bool(re.match(r"^(https?:)?//", url.strip(), re.IGNORECASE))
+
+
+CSS_URL = re.compile(r"""url\(\s*['"]?([^'")]+)""", re.IGNORECASE)
+CSS_IMPORT = re.compile(r"""@import\s+['"]([^'"]+)""", re.IGNORECASE)
+
+
+def css_urls(text: str) -> list[str]:
+    return [u for u in CSS_URL.findall(text) + CSS_IMPORT.findall(text) if not u.startswith("data:")]
+
+
+# ------------------------------------------------------------------------------------------------
+# The build
+
+
+@pytest.mark.slow
+def test_site_builds_strict_from_smoke_results(site):
+    log = (site.parent / "results/logs/site/mkdocs.log").read_text()
+    assert "WARNING" not in log and "Aborted" not in log, log
+    for page in ["index.html", "official-code.html", "provenance.html", *ARTIFACT_PAGES]:
+        assert (site / page).is_file(), page
+    # Sources and HTML live in different folders; figures ship as PNG (page) and PDF (download).
+    assert (site.parent / "site" / "index.md").is_file() and not (site / "index.md").exists()
+    for figure in ("fig5", "fig6"):
+        assert (site / f"assets/figures/{figure}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (site / f"assets/figures/{figure}.pdf").read_bytes()[:4] == b"%PDF"
+    # Every results CSV is downloadable.
+    results = site.parent / "results"
+    expected = [p.name for p in results.glob("*.csv")] + [f"curves-{p.name}" for p in (results / "curves").glob("*.csv")]
+    assert sorted(expected) and all((site / "assets/downloads" / name).is_file() for name in expected)
+
+
+@pytest.mark.slow
+def test_table6_page_shows_every_cells_paper_and_reproduced_value(site):
+    table6 = pd.read_csv(site.parent / "results/table6.csv")
+    cells = parse(site / "tables/table6.html").cells
+    assert len(table6) == 48 and len(cells) == 48
+    for row in table6.itertuples():
+        cell_id = f"{row.task}|{row.method}|{row.arch}|{row.query_size}"
+        assert cell_id in cells, cell_id
+        by_class = {cls: text for cls, text in cells[cell_id]}
+        assert by_class["num paper"] == fmt_pm(row.paper_mean, row.paper_std), cell_id
+        assert by_class["num ours"].startswith(fmt_pm(row.paper_stat_mean, row.paper_stat_std)), cell_id
+        assert row.verdict in [text for _, text in cells[cell_id]], cell_id
+    # The page states its scale.
+    assert "Scale: smoke" in (site / "tables/table6.html").read_text()
+
+
+@pytest.mark.slow
+def test_table2_paper_numbers_are_shown_as_missing(site):
+    cells = parse(site / "tables/table2.html").cells
+    assert len(cells) == 40
+    assert all(dict(c)["num paper"] == "missing" for c in cells.values())
+
+
+@pytest.mark.slow
+def test_no_page_loads_anything_from_outside_the_site(site):
+    pages = sorted(site.rglob("*.html"))
+    assert len(pages) >= len(ARTIFACT_PAGES) + 3
+    for path in pages:
+        page = parse(path)
+        # mkdocs writes 404.html with root-absolute paths, for servers that show it at any depth.
+        relative = path.name != "404.html"
+        for tag, url in page.resources:
+            assert not is_external(url), f"{path.relative_to(site)}: <{tag}> loads {url}"
+            assert not (relative and url.startswith("/")), f"{path.relative_to(site)}: <{tag}> {url} is not relative"
+        for style in page.styles:
+            assert not any(is_external(u) for u in css_urls(style)), f"{path.relative_to(site)}: style loads {style}"
+        # Outbound <a> links are fine; links inside the site must be relative.
+        for link in page.links:
+            assert not (relative and link.startswith("/")), f"{path.relative_to(site)}: link {link} is not relative"
+    for css in site.rglob("*.css"):
+        external = [u for u in css_urls(css.read_text(encoding="utf-8")) if is_external(u)]
+        assert not external, f"{css.relative_to(site)} loads {external}"
+
+
+@pytest.mark.slow
+def test_site_rule_never_retrains_results_of_another_scale(site):
+    """`snakemake site` at the default (paper) scale over smoke results plans no training: the
+    results of another scale are read, not declared as inputs that this scale would rebuild."""
+    out = snakemake(site.parent, "-n", "site")
+    counts = job_counts(out.stdout + out.stderr)
+    assert not [rule for rule in counts if rule.startswith("train_") or rule == "make_dataset"], counts
+
+
+@pytest.mark.slow
+def test_site_rebuilds_when_a_result_changes(site):
+    table = site.parent / "results/table6.csv"
+    again = snakemake(site.parent, "-n", "site", "--config", "scale=smoke")
+    assert "Nothing to be done" in again.stdout + again.stderr
+    original, stat = table.read_bytes(), table.stat()
+    try:
+        # Snakemake ignores a newer mtime with unchanged content, so change the content.
+        table.write_bytes(original + b"\n")
+        out = snakemake(site.parent, "-n", "site", "--config", "scale=smoke")
+        assert {"site_pages", "site"} <= set(job_counts(out.stdout + out.stderr))
+    finally:
+        table.write_bytes(original)
+        os.utime(table, (stat.st_atime, stat.st_mtime))
+
+
+# ------------------------------------------------------------------------------------------------
+# A real browser
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    statuses: dict[str, int]
+
+    def log_message(self, *args):
+        pass
+
+    def do_GET(self):
+        del self.headers["If-Modified-Since"]  # always a full 200 response, so every load shows its status
+        super().do_GET()
+
+    def send_response(self, code, message=None):
+        self.statuses[urlparse(self.path).path] = code
+        super().send_response(code, message)
+
+
+@pytest.fixture(scope="module")
+def server(site):
+    """The built site on a static server bound to 127.0.0.1 only."""
+    handler = type("Handler", (_QuietHandler,), {"statuses": {}})
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler, directory=str(site)))
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_port}/", handler.statuses
+    httpd.shutdown()
+    httpd.server_close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    missing = [p for p in (CHROMIUM, CHROMEDRIVER) if not shutil.which(p)]
+    if missing:
+        pytest.skip(f"headless Chromium not installed ({', '.join(missing)} missing): "
+                    "apt-get install chromium chromium-driver (CI does)")
+    webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed (pip install -e '.[test]')")
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM  # a fixed binary and driver: Selenium Manager never downloads
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--window-size=1400,1000"):
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"performance": "ALL", "browser": "ALL"})
+    driver = webdriver.Chrome(options=options, service=Service(CHROMEDRIVER))
+    driver.set_page_load_timeout(60)
+    yield driver
+    driver.quit()
+
+
+def _requested_urls(driver) -> list[str]:
+    """Every URL the browser asked for since the last call (DevTools Network events)."""
+    import json
+
+    urls = []
+    for entry in driver.get_log("performance"):
+        message = json.loads(entry["message"])["message"]
+        if message.get("method") == "Network.requestWillBeSent":
+            urls.append(message["params"]["request"]["url"])
+    return urls
+
+
+def _load(driver, url):
+    driver.get(url)
+    driver.execute_async_script(
+        "const done = arguments[arguments.length - 1];"
+        "const images = Array.from(document.images);"
+        "Promise.all(images.map(i => i.decode().catch(() => null))).then(() => done(true));"
+    )
+
+
+@pytest.mark.slow
+def test_browser_loads_every_page_and_image_and_reaches_every_artifact(site, server, browser):
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    base, statuses = server
+    _load(browser, base + "index.html")
+    nav = browser.execute_script(
+        "return Array.from(document.querySelectorAll('nav.md-nav--primary a.md-nav__link[href]'))"
+        ".map(a => a.href.split('#')[0]);"
+    )
+    pages = sorted({urlparse(u).path.lstrip("/") or "index.html" for u in nav})
+    assert set(ARTIFACT_PAGES) <= set(pages), f"navigation misses {sorted(set(ARTIFACT_PAGES) - set(pages))}"
+    assert {"index.html", "official-code.html", "provenance.html"} <= set(pages)
+
+    images_seen = 0
+    for page in pages:
+        _load(browser, urljoin(base, page))
+        assert statuses.get("/" + page) == 200, f"{page}: HTTP {statuses.get('/' + page)}"
+        assert SITE_NAME in browser.title, f"{page}: title {browser.title!r}"
+        assert browser.find_element("css selector", "article h1").text.strip(), page
+        images = browser.execute_script(
+            "return Array.from(document.images).map(i => [i.currentSrc || i.src, i.complete, i.naturalWidth]);"
+        )
+        for src, complete, width in images:
+            assert complete and width > 0, f"{page}: image {src} did not decode"
+        images_seen += len(images)
+    assert images_seen >= 2  # Figures 5 and 6 at least
+
+    # Every request of the session went to the local server (or stayed inside the page: data:, blob:).
+    for url in _requested_urls(browser):
+        parsed = urlparse(url)
+        assert parsed.scheme in ("data", "blob") or parsed.hostname == "127.0.0.1", f"request to {url}"
+    severe = [e for e in browser.get_log("browser") if e.get("level") == "SEVERE"]
+    assert not severe, severe
+
+    # Clicking through the navigation from the home page reaches every table and figure page.
+    for page in ARTIFACT_PAGES:
+        _load(browser, base + "index.html")
+        link = next(a for a in browser.find_elements("css selector", "nav.md-nav--primary a.md-nav__link[href]")
+                    if a.get_attribute("href").split("#")[0] == urljoin(base, page))
+        link.click()
+        WebDriverWait(browser, 30).until(lambda d: urlparse(d.current_url).path == "/" + page
+                                         and d.execute_script("return document.readyState") == "complete")
+        assert browser.find_element("css selector", "article h1").text.strip(), page
+
+
+@pytest.mark.slow
+def test_browser_opens_the_built_folder_from_disk(site, browser):
+    browser.get((site / "figures/fig5.html").as_uri())
+    images = browser.execute_script("return Array.from(document.images).map(i => [i.src, i.naturalWidth]);")
+    assert images and all(src.startswith("file://") and width > 0 for src, width in images), images
+    table6 = browser.execute_script("return document.querySelector('a[href$=\"table6.html\"]').href;")
+    browser.get(table6)
+    assert len(browser.find_elements("css selector", "tr[data-cell]")) == 48
+
+
+# ------------------------------------------------------------------------------------------------
+# Status-matrix fields on a synthetic results tree (fast, no DAG)
+
+
+def test_status_fields_come_from_runs_and_benchmarks(tmp_path):
+    import json
+
+    import yaml
+
+    from ipl.analysis.stats import CELL_STAT_COLUMNS
+    from ipl.plan import experiment_records, plan_jobs
+    from ipl.site.render import ARTIFACT_BY_ID, Evidence, artifact_status, render_site, scale_description
+
+    config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config/config.yaml").read_text())
+    config["scale"] = "quick"
+    records = experiment_records(config, "table6", "quick")
+    jobs = [j for j in plan_jobs(config, "quick") if any(r.curve == records[0]["path"] for r in j.runs)]
+    job = jobs[0]
+    # One job's runs finished; every other run of Table 6 is missing.
+    for i, run in enumerate(job.runs):
+        folder = tmp_path / run.run_dir
+        folder.mkdir(parents=True)
+        (folder / "curve.csv").write_text("step,success_rate\n0,0.0\n")
+        meta = {"method": run.method, "task": run.task, "seed": run.seed, "query_size": run.query_size,
+                "variant": "paper", "steps": 25000, "dataset": job.dataset, "dataset_sha256": "ab" * 32,
+                "dataset_seed": 0, "eval_stop_on_success": True, "git_revision": "0123456789abcdef-dirty",
+                "finished_utc": f"2026-01-0{1 + i % 2}T10:00:00+00:00", "ensemble_members": len(job.runs)}
+        (folder / "meta.json").write_text(json.dumps(meta))
+    bench = tmp_path / f"results/benchmarks/quick/train/{job.name}.tsv"
+    bench.parent.mkdir(parents=True)
+    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n4000.0\t1:06:40\t900.0\t7200.0\n")
+    data_bench = tmp_path / "results/benchmarks/data" / Path(job.dataset).parent.name / f"{Path(job.dataset).stem}.tsv"
+    data_bench.parent.mkdir(parents=True)
+    data_bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n170.0\t0:02:50\t500.0\t180.0\n")
+    table = pd.DataFrame([{**{k: r[k] for k in ("task", "method", "arch", "query_size")}, "scale": "quick",
+                           "verdict": "agrees" if i % 2 else "differs"} for i, r in enumerate(records)])
+    for column in ("n_seeds", *CELL_STAT_COLUMNS[1:], "paper_mean", "paper_std", "paper_source", "diff"):
+        table[column] = float("nan")
+    table.drop_duplicates(subset=["task", "method", "arch", "query_size"]).to_csv(tmp_path / "results/table6.csv", index=False)
+
+    evidence = Evidence(tmp_path, config)
+    status = artifact_status(tmp_path, config, evidence, ARTIFACT_BY_ID["table6"])
+    assert status["state"] == "partial" and status["scale"] == "quick" and status["variant"] == "paper"
+    assert (status["done"], status["planned"]) == (len(job.runs), len(records))
+    assert status["finished"] == "2026-01-02T10:00:00+00:00"
+    assert status["revisions"] == [("0123456789abcdef-dirty", len(job.runs))]
+    assert status["cost"]["jobs"] == 1 and status["cost"]["cpu_seconds"] == 7200.0
+    assert status["cost"]["data_cpu_seconds"] == 180.0
+    assert status["verdicts"] == {"agrees": 24, "differs": 24}
+    assert ARTIFACT_BY_ID["fig3"].not_yet and artifact_status(tmp_path, config, evidence, ARTIFACT_BY_ID["fig3"])["state"] == "not yet"
+    assert "evaluation episodes end at the first success" in scale_description(config, "quick")["departures"]
+
+    # The rendered pages say so: CPU-hours, the stop-on-success warning, the quick-scale banner.
+    shutil.copytree(Path(__file__).resolve().parents[1] / "workflow/resources", tmp_path / "workflow/resources")
+    templates = Path(__file__).resolve().parents[1] / "workflow/templates"
+    render_site(tmp_path, config, templates, tmp_path / "site", tmp_path / "workflow/resources/discrepancies.yaml")
+    home = (tmp_path / "site/index.md").read_text()
+    assert '<tr data-artifact="table6">' in home and "2.00 train + 0.050 data" in home and "partial" in home
+    page = (tmp_path / "site/tables/table6.md").read_text()
+    assert "Evaluation stopped at the first success" in page and "Scale: quick" in page
