@@ -2,6 +2,7 @@
 #   snakemake --cores 2 results/table6.csv                    (paper scale, the default)
 #   snakemake --cores 2 --config scale=quick results/table6.csv
 #   snakemake --cores 2 results/fig5.png
+#   snakemake --cores 2 site                                  (the results site, into site_html/)
 # Experiments, scales and resources: config/config.yaml.  Profiles: workflow/profiles/.
 
 from snakemake.utils import min_version, validate
@@ -17,6 +18,7 @@ include: "workflow/rules/data.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/bench.smk"
 include: "workflow/rules/site.smk"
 
 

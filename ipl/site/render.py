@@ -630,6 +630,10 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
     shutil.copy(paper_csv, out_dir / "assets" / "downloads" / "paper_results.csv")
     downloads.append({"name": "paper_results.csv", "source": "workflow/resources/paper_results.csv",
                       "bytes": paper_csv.stat().st_size})
+    bench_json = root / "results" / "bench" / "bench.json"
+    if bench_json.is_file():
+        shutil.copy(bench_json, out_dir / "assets" / "downloads" / "bench.json")
+        downloads.append({"name": "bench.json", "source": "results/bench/bench.json", "bytes": bench_json.stat().st_size})
     n_runs = _write_run_index(out_dir / "assets" / "downloads" / "runs.csv", statuses)
     _write_job_index(out_dir / "assets" / "downloads" / "jobs.csv", statuses)
     downloads.append({"name": "runs.csv", "source": f"generated: one row per finished run ({n_runs})", "bytes": None})
@@ -697,7 +701,8 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
     write("provenance.md", "provenance.md.j2", versions=_versions(statuses), downloads=downloads,
           datasets=datasets,
           seeds={s["id"]: _values(s["runs"], lambda r: int(r["seed"])) for s in statuses if s["done"]},
-          data_seed=config["data_seed"], n_runs=n_runs)
+          data_seed=config["data_seed"], n_runs=n_runs,
+          bench=_read_json(root / "results" / "bench" / "bench.json"))
     return written
 
 

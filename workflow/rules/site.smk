@@ -48,6 +48,8 @@ rule site_pages:
         renderer="ipl/site/render.py",
         paper="workflow/resources/paper_results.csv",
         discrepancies="workflow/resources/discrepancies.yaml",
+        # The benchmark is shown when it has been run; building the site never runs it.
+        bench=lambda wc: [BENCH_JSON] if os.path.exists(BENCH_JSON) else [],
         hparams=["ipl/configs/metaworld.yaml", "ipl/configs/d4rl.yaml", "ipl/configs/robomimic.yaml"],
     output:
         docs=directory("site"),
