@@ -121,3 +121,16 @@ def test_checkpoint_of_a_different_config_is_refused(tiny_dataset, tmp_path):
     train(config_for("bc", tiny_dataset), tmp_path / "run", progress=False)
     with pytest.raises(RuntimeError, match="different run"):
         train(config_for("bc", tiny_dataset, optim={"lr": 1e-3}), tmp_path / "run", progress=False)
+
+
+def test_missing_or_corrupt_dataset_gives_a_clear_cli_error(tmp_path):
+    base = [sys.executable, "-m", "ipl", "train", "--method", "ipl_iql", "--task", TASK, "--seed", "1",
+            "--out", str(tmp_path / "run"), "--no-progress"]
+    missing = subprocess.run(base + ["--dataset", str(tmp_path / "nope.h5")], capture_output=True, text=True)
+    assert missing.returncode == 2
+    assert "nope.h5" in missing.stderr and "make-data" in missing.stderr
+    corrupt = tmp_path / "corrupt.h5"
+    corrupt.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 100)
+    result = subprocess.run(base + ["--dataset", str(corrupt)], capture_output=True, text=True)
+    assert result.returncode == 2 and "corrupt.h5" in result.stderr
+    assert "Traceback" not in result.stderr
