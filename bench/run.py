@@ -22,7 +22,6 @@ import argparse
 import json
 import os
 import platform
-import resource
 import subprocess
 import sys
 import tempfile
@@ -152,13 +151,14 @@ def evaluation_rate(task: str, episodes: int, steps: int) -> dict:
 
 
 def peak_memory(dataset: Path, out_dir: Path) -> dict:
-    """Peak RSS of one real paper-config training job (3x256 IPL-IQL, 20 evaluation episodes)."""
+    """Peak RSS of one real paper-config training job (3x256 IPL-IQL, 20 evaluation episodes) on
+    a paper-scale dataset (400 episodes x 500 steps)."""
     command = [sys.executable, "-m", "ipl", "train", "--method", "ipl_iql", "--task", "button-press-v3",
                "--dataset", str(dataset), "--seed", "1", "--out", str(out_dir), "--no-progress",
                "--set", "schedule.steps=200", "--set", "schedule.eval_every=200", "--set", "eval.max_episode_steps=50"]
     subprocess.run(command, check=True, capture_output=True)
-    peak_kib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return {"job": "ipl_iql 3x256, 20 eval episodes", "peak_rss_mb": peak_kib / 1024}
+    meta = json.loads((out_dir / "meta.json").read_text())  # the job records its own peak RSS
+    return {"job": "ipl_iql 3x256, 20 eval episodes", "peak_rss_mb": meta["peak_rss_mb"]}
 
 
 def projections(updates: list[dict], evals: dict[str, dict]) -> dict:
@@ -194,8 +194,9 @@ def main() -> None:
     torch.set_num_threads(1)
 
     with tempfile.TemporaryDirectory() as tmp:
-        dataset = generate_metaworld_dataset("button-press-v3", 0, Path(tmp) / "bench.h5", episodes_per_block=10,
-                                             episode_length=500, pool_size=4000, progress=False)
+        # A paper-scale dataset (~3 minutes), so the memory figure is the real job's.
+        dataset = generate_metaworld_dataset("button-press-v3", 0, Path(tmp) / "bench.h5", episodes_per_block=100,
+                                             episode_length=500, pool_size=10000, progress=False)
         updates = []
         for method, hidden in (("ipl_awac", [64, 64]), ("mr_iql", [64, 64]), ("mr_iql", [35, 35]),
                                ("ipl_iql", [256, 256, 256]), ("mr_iql", [256, 256, 256])):

@@ -33,9 +33,12 @@ class EvalResult:
 class MetaWorldEvaluator:
     """Evaluates K runs on the same ``episodes`` configurations.
 
-    A pool of at most ``max_envs`` simulators is reused (each MetaWorld env holds ~30 MB), filled
-    with whole runs at a time; all episodes in the pool step together with one batched policy call.
+    A pool of at most ``max_envs`` simulators (each MetaWorld env holds ~30 MB) is reused wave after
+    wave over the (run, episode) slots; all episodes of a wave step together with one batched policy
+    call. The pool size changes cost and memory, never a result (tests/test_evaluation.py).
     """
+
+    DEFAULT_MAX_ENVS = 10
 
     def __init__(self, task: str, seed: int, episodes: int, runs: int, max_episode_steps: int = 500,
                  stop_on_success: bool = False, max_envs: int | None = None):
@@ -43,11 +46,9 @@ class MetaWorldEvaluator:
         self.max_episode_steps = max_episode_steps
         self.stop_on_success = stop_on_success
         self.configurations = eval_configurations(task, seed, episodes)
-        max_envs = max(episodes, max_envs or 20)
-        self.runs_per_wave = max(1, min(runs, max_envs // episodes))
-        self.envs = [make_env(task) for _ in range(self.runs_per_wave * episodes)]
-        for i, env in enumerate(self.envs):
-            set_configuration(env, self.configurations[i % episodes])
+        self.slots = [(run, episode) for run in range(runs) for episode in range(episodes)]
+        pool = min(len(self.slots), max_envs or self.DEFAULT_MAX_ENVS)
+        self.envs = [make_env(task) for _ in range(pool)]
         limit = min(env.max_path_length for env in self.envs)
         if max_episode_steps > limit:
             raise ValueError(f"max_episode_steps {max_episode_steps} exceeds the env's limit {limit}")
@@ -57,40 +58,39 @@ class MetaWorldEvaluator:
         successes = np.zeros((self.runs, self.episodes))
         returns = np.zeros((self.runs, self.episodes))
         lengths = np.zeros((self.runs, self.episodes), dtype=np.int64)
-        for first in range(0, self.runs, self.runs_per_wave):
-            members = list(range(first, min(first + self.runs_per_wave, self.runs)))
-            envs = self.envs[: len(members) * self.episodes]
-            self._run_wave(policy, members, envs, successes, returns, lengths)
+        for first in range(0, len(self.slots), len(self.envs)):
+            wave = self.slots[first : first + len(self.envs)]
+            self._run_wave(policy, wave, successes, returns, lengths)
         return EvalResult(successes.mean(axis=1), returns.mean(axis=1), successes, lengths, int(lengths.sum()))
 
-    def _run_wave(self, policy, members, envs, successes, returns, lengths) -> None:
-        n = len(envs)
+    def _run_wave(self, policy, wave, successes, returns, lengths) -> None:
+        runs, episodes = (np.array(x) for x in zip(*wave))
+        envs = self.envs[: len(wave)]
+        for env, episode in zip(envs, episodes):
+            set_configuration(env, self.configurations[episode])
         first_obs = np.stack([env.reset()[0] for env in envs]).astype(np.float32)
         obs = np.zeros((self.runs, self.episodes, first_obs.shape[-1]), dtype=np.float32)
-        obs[members] = first_obs.reshape(len(members), self.episodes, -1)
-        active = np.ones(n, dtype=bool)
-        slot_success = np.zeros(n)
-        slot_return = np.zeros(n)
-        slot_length = np.zeros(n, dtype=np.int64)
+        obs[runs, episodes] = first_obs
+        active = np.ones(len(wave), dtype=bool)
+        success = np.zeros(len(wave))
+        episode_return = np.zeros(len(wave))
+        length = np.zeros(len(wave), dtype=np.int64)
         for _ in range(self.max_episode_steps):
             with torch.no_grad():
-                actions = policy(torch.from_numpy(obs))
-            actions = actions[members].reshape(n, -1).numpy().astype(np.float64).clip(-1.0, 1.0)
-            wave_obs = obs[members].reshape(n, -1)
+                actions = policy(torch.from_numpy(obs))[runs, episodes].numpy().astype(np.float64).clip(-1.0, 1.0)
             for i in np.flatnonzero(active):
                 next_obs, reward, _, _, info = envs[i].step(actions[i])
-                wave_obs[i] = next_obs
-                slot_return[i] += reward
-                slot_length[i] += 1
-                slot_success[i] = max(slot_success[i], float(info["success"]))
-            obs[members] = wave_obs.reshape(len(members), self.episodes, -1)
+                obs[runs[i], episodes[i]] = next_obs
+                episode_return[i] += reward
+                length[i] += 1
+                success[i] = max(success[i], float(info["success"]))
             if self.stop_on_success:
-                active &= slot_success < 1.0
+                active &= success < 1.0
                 if not active.any():
                     break
-        successes[members] = slot_success.reshape(len(members), self.episodes)
-        returns[members] = slot_return.reshape(len(members), self.episodes)
-        lengths[members] = slot_length.reshape(len(members), self.episodes)
+        successes[runs, episodes] = success
+        returns[runs, episodes] = episode_return
+        lengths[runs, episodes] = length
 
     def close(self) -> None:
         for env in self.envs:

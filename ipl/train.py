@@ -35,7 +35,9 @@ from ipl.algos import make_agent
 from ipl.config import save_config, validate_run_config
 from ipl.data.windows import PreferenceWindowSampler, segments_from_pool
 from ipl.evaluation import MetaWorldEvaluator
-from ipl.utils import atomic_path, atomic_write_text, file_sha256, git_revision, machine_info, package_versions
+from ipl.utils import (
+    atomic_path, atomic_write_text, file_sha256, git_revision, machine_info, package_versions, peak_rss_mb,
+)
 
 CHECKPOINT_VERSION = 1
 # Config keys that may differ between runs trained as one ensemble.
@@ -255,6 +257,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
             **{k: round(v, 3) if isinstance(v, float) else v for k, v in timings.items()},
             "finished_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "git_revision": revision, "host": socket.gethostname(), "threads": torch.get_num_threads(),
+            "peak_rss_mb": peak_rss_mb(),
             "machine": machine_info(), "versions": package_versions(),
             # Learnable parameters of one run (target networks excluded), cf. the appendix's Table 6 budget.
             "parameters_per_run": sum(

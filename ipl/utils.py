@@ -82,6 +82,21 @@ def package_versions(names=("ipl-repro", "torch", "numpy", "metaworld", "mujoco"
     return versions
 
 
+def peak_rss_mb() -> float:
+    """This process's peak resident memory. VmHWM belongs to the current address space, so unlike
+    ru_maxrss it does not inherit the high-water mark of a parent that spawned us (Linux keeps
+    that across exec)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return round(int(line.split()[1]) / 1024, 1)
+    except OSError:
+        pass
+    import resource
+
+    return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
+
+
 def machine_info() -> dict:
     return {
         "platform": platform.platform(),

@@ -49,10 +49,11 @@ def test_pool_size_does_not_change_results():
     def linear_policy(obs):
         return torch.tanh(torch.bmm(obs, weights))
 
-    one_run_at_a_time = MetaWorldEvaluator(TASK, seed=3, episodes=3, runs=3, max_episode_steps=40, max_envs=3)
+    # Waves of 2 split runs across waves; a pool of 9 holds every (run, episode) slot at once.
+    in_waves = MetaWorldEvaluator(TASK, seed=3, episodes=3, runs=3, max_episode_steps=40, max_envs=2)
     all_at_once = MetaWorldEvaluator(TASK, seed=3, episodes=3, runs=3, max_episode_steps=40, max_envs=9)
-    assert len(one_run_at_a_time.envs) == 3 and len(all_at_once.envs) == 9
-    a, b = one_run_at_a_time.evaluate(linear_policy), all_at_once.evaluate(linear_policy)
+    assert len(in_waves.envs) == 2 and len(all_at_once.envs) == 9
+    a, b = in_waves.evaluate(linear_policy), all_at_once.evaluate(linear_policy)
     np.testing.assert_array_equal(a.episode_return, b.episode_return)
     np.testing.assert_array_equal(a.episode_success, b.episode_success)
     # Evaluating again replays the same configurations exactly.
