@@ -117,24 +117,30 @@ def flop_rate(dataset: Path, repeats: int) -> dict:
 def evaluation_rate(task: str, episodes: int, steps: int) -> dict:
     weights = torch.randn(1, 39, 4, generator=torch.Generator().manual_seed(0)) * 0.1
 
-    def policy(obs):
-        return torch.tanh(torch.bmm(obs, weights.expand(obs.shape[0], -1, -1)))
+    recorded = []
 
-    evaluator = MetaWorldEvaluator(task, seed=0, episodes=episodes, runs=1, max_episode_steps=steps)
+    def policy(obs):
+        actions = torch.tanh(torch.bmm(obs, weights.expand(obs.shape[0], -1, -1)))
+        recorded.append(actions[0].numpy().astype(np.float64).clip(-1, 1))
+        return actions
+
+    # One wave holds every episode, so recorded[t][e] is episode e's action at step t.
+    evaluator = MetaWorldEvaluator(task, seed=0, episodes=episodes, runs=1, max_episode_steps=steps, max_envs=episodes)
     evaluator.evaluate(policy)  # warm-up
+    recorded.clear()
     start = time.perf_counter()
     result = evaluator.evaluate(policy)
     evaluator_rate = result.env_steps / (time.perf_counter() - start)
 
+    # The bare loop replays exactly those actions, so both sides simulate the same physics.
     envs = [make_env(task) for _ in range(episodes)]
     for env, configuration in zip(envs, eval_configurations(task, 0, episodes)):
         set_configuration(env, configuration)
-    action = np.zeros(4)
     start = time.perf_counter()
-    for env in envs:
+    for e, env in enumerate(envs):
         env.reset()
-        for _ in range(steps):
-            env.step(action)
+        for t in range(steps):
+            env.step(recorded[t][e])
     bare_rate = episodes * steps / (time.perf_counter() - start)
 
     # The naive evaluation loop: one episode at a time, one policy call per env step.
