@@ -4,7 +4,7 @@
 #   snakemake --cores 2 results/fig5.png
 #   snakemake --cores 2 results/fig3.png                      (D4RL: fetches its files into resources/ first)
 #   snakemake --cores 2 site                                  (the results site, into site_html/)
-# Experiments, scales and resources: config/config.yaml.  Profiles: workflow/profiles/.
+# Experiments, scales and resources: config/config.yaml.  Profiles: profiles/ (default: used automatically; slurm).
 
 from snakemake.utils import min_version, validate
 
@@ -20,6 +20,7 @@ include: "workflow/rules/benchmark.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/current_scale.smk"
 include: "workflow/rules/bench.smk"
 include: "workflow/rules/site.smk"
 

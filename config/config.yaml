@@ -1,5 +1,5 @@
 # The experiments of the suite, as data: the workflow expands them into training jobs.
-# Choose the scale on the command line:  snakemake --cores 2 --config scale=quick results/table6.csv
+# Choose the scale on the command line, after the targets:  snakemake --cores 2 results/table6.csv --config scale=quick
 # Validated against workflow/schemas/config.schema.yaml before any job runs.
 
 scale: paper          # paper | quick | smoke
@@ -14,6 +14,7 @@ scales:
     eval_every: 2500
     eval_episodes: 20
     max_episode_steps: 500
+    stop_on_success: true   # ends an episode at its first success: the success rate (the paper's metric) is unchanged, returns are not
     group_size: 1     # runs per training process (1 = one job per run; >1 trains them as one ensemble)
     data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
     suites:           # the D4RL / RoboMimic protocol (Appendix B): replaces the MetaWorld schedule above

@@ -77,7 +77,7 @@ def test_fig3_smoke_dag_on_test_made_d4rl_files(tmp_path):
     snakemake(cwd, "--cores", "2", "results/fig3.png", "--configfile", str(configfile), "--config", "scale=smoke",
               env={**os.environ, **NO_NETWORK})
     assert (cwd / "results" / "fig3.png").stat().st_size > 10_000
-    curves = pd.read_csv(cwd / "results" / "curves" / "fig3.csv")
+    curves = pd.read_csv(cwd / "results" / "smoke" / "curves" / "fig3.csv")
     assert set(curves["task"]) == set(tasks)
     assert set(curves["method"]) == {"ipl_iql", "mr_iql", "oracle_iql"}
     assert curves["normalised_score"].notna().all()

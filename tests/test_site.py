@@ -126,7 +126,7 @@ def test_site_builds_strict_from_smoke_results(site):
 
 @pytest.mark.slow
 def test_table6_page_shows_every_cells_paper_and_reproduced_value(site):
-    table6 = pd.read_csv(site.parent / "results/table6.csv")
+    table6 = pd.read_csv(site.parent / "results/smoke/table6.csv")
     cells = parse(site / "tables/table6.html").cells
     assert len(table6) == 48 and len(cells) == 48
     for row in table6.itertuples():
@@ -188,7 +188,7 @@ def test_site_rule_never_retrains_after_the_training_commands_change(site):
 
 @pytest.mark.slow
 def test_site_rebuilds_when_a_result_changes(site):
-    table = site.parent / "results/table6.csv"
+    table = site.parent / "results/smoke/table6.csv"
     again = snakemake(site.parent, "-n", "site", "--config", "scale=smoke")
     assert "Nothing to be done" in again.stdout + again.stderr
     original, stat = table.read_bytes(), table.stat()
@@ -369,7 +369,8 @@ def test_status_fields_come_from_runs_and_benchmarks(tmp_path):
                            "verdict": "agrees" if i % 2 else "differs"} for i, r in enumerate(records)])
     for column in ("n_seeds", *CELL_STAT_COLUMNS[1:], "paper_mean", "paper_std", "paper_source", "diff"):
         table[column] = float("nan")
-    table.drop_duplicates(subset=["task", "method", "arch", "query_size"]).to_csv(tmp_path / "results/table6.csv", index=False)
+    (tmp_path / "results/quick").mkdir(parents=True)
+    table.drop_duplicates(subset=["task", "method", "arch", "query_size"]).to_csv(tmp_path / "results/quick/table6.csv", index=False)
 
     evidence = Evidence(tmp_path, config)
     status = artifact_status(tmp_path, config, evidence, ARTIFACT_BY_ID["table6"])
@@ -382,7 +383,8 @@ def test_status_fields_come_from_runs_and_benchmarks(tmp_path):
     assert status["verdicts"] == {"agrees": 24, "differs": 24}
     fig3 = artifact_status(tmp_path, config, evidence, ARTIFACT_BY_ID["fig3"])
     assert fig3["state"] == "not yet" and "data not available" in fig3["reason"]  # no resources/ under tmp_path
-    assert "evaluation episodes end at the first success" in scale_description(config, "quick")["departures"]
+    # Both scales end episodes at the first success (config/config.yaml), so it is no departure of quick's.
+    assert not any("first success" in d for d in scale_description(config, "quick")["departures"])
 
     # The rendered pages say so: CPU-hours, the stop-on-success warning, the quick-scale banner.
     shutil.copytree(Path(__file__).resolve().parents[1] / "workflow/resources", tmp_path / "workflow/resources")
@@ -479,13 +481,13 @@ def test_table1_page_from_one_benchmark_part(tmp_path):
                             "method": method, "arch": "2x256", "query_size": 500, "seed": seed, "scale": "smoke",
                             "path": str(path)})
     part = tables.table1(curves.load_curves(records), benchmarks=("d4rl",))
-    (tmp_path / "results").mkdir()
-    part.to_csv(tmp_path / "results/table1_d4rl.csv", index=False)
+    (tmp_path / "results/smoke").mkdir(parents=True)
+    part.to_csv(tmp_path / "results/smoke/table1_d4rl.csv", index=False)
     resources = tmp_path / "resources"
     resources.mkdir()
     config, _ = _benchmark_site(tmp_path, resources)
     status = artifact_status(tmp_path, config, Evidence(tmp_path, config), ARTIFACT_BY_ID["table1"])
-    assert status["state"] == "partial" and status["parts"] == ["results/table1_d4rl.csv"]
+    assert status["state"] == "partial" and status["parts"] == ["results/smoke/table1_d4rl.csv"]
     assert status["scale"] == "smoke"
     page = (tmp_path / "site/tables/table1.md").read_text()
     cells = {}

@@ -19,7 +19,7 @@ CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 def workdir_copy(tmp_path: Path) -> Path:
     """A fresh copy of the workflow (Snakefile, workflow/, config/, ipl/configs via the package)."""
     tmp_path.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "workflow", "config", "ipl"):
+    for name in ("Snakefile", "workflow", "config", "ipl", "profiles"):
         source = ROOT / name
         if source.is_dir():
             shutil.copytree(source, tmp_path / name, ignore=shutil.ignore_patterns("__pycache__"))
@@ -84,7 +84,7 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, edit, key):
 
 def test_slurm_profile_builds_the_dag(tmp_path):
     cwd = workdir_copy(tmp_path)
-    out = snakemake(cwd, "--executor", "slurm", "--workflow-profile", "workflow/profiles/slurm", "--dry-run",
+    out = snakemake(cwd, "--executor", "slurm", "--workflow-profile", "profiles/slurm", "--dry-run",
                     "results/table6.csv")
     assert "train_" in out.stdout + out.stderr
 
@@ -104,7 +104,7 @@ def test_smoke_dag_end_to_end(smoke_workdir):
 
     for figure in ("fig5", "fig6_metaworld"):
         assert (cwd / f"results/{figure}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert (cwd / f"results/{figure}.pdf").read_bytes()[:4] == b"%PDF"
+        assert (cwd / f"results/smoke/{figure}.pdf").read_bytes()[:4] == b"%PDF"
 
     from ipl.config import load_hparams, method_hparams
 
@@ -140,3 +140,83 @@ def test_grouped_job_gives_the_curves_of_ungrouped_jobs(tmp_path):
     for alone, grouped in zip(curves[1], curves[8]):
         pd.testing.assert_series_equal(alone["success_rate"], grouped["success_rate"])
         pd.testing.assert_frame_equal(alone, grouped, rtol=1e-3, atol=1e-3)
+
+
+# ------------------------------------------------------------------------------------------------
+# Every scale in its own place: a run at one scale never overwrites or invalidates another's.
+
+
+def _digests(folder: Path) -> dict[str, tuple[str, float]]:
+    import hashlib
+
+    return {str(p.relative_to(folder)): (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime)
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.mark.slow
+def test_smoke_run_leaves_the_published_quick_results_untouched(tmp_path):
+    cwd = workdir_copy(tmp_path)
+    published = ROOT / "results" / "quick"
+    shutil.copytree(published, cwd / "results" / "quick")
+    shutil.copytree(ROOT / "results" / "runs" / "quick", cwd / "results" / "runs" / "quick")
+    before = _digests(cwd / "results")
+    snakemake(cwd, "--cores", "2", "results/fig6_lambda.csv", "--config", "scale=smoke")
+    after = _digests(cwd / "results")
+    assert {k: v for k, v in after.items() if k in before} == before, "a smoke run changed a published file"
+    # The smoke table is in its own folder, and the target the user typed is its copy.
+    smoke = cwd / "results/smoke/fig6_lambda.csv"
+    assert set(pd.read_csv(smoke)["scale"]) == {"smoke"}
+    assert (cwd / "results/fig6_lambda.csv").read_bytes() == smoke.read_bytes()
+
+    # The site shows the quick results, not the smoke ones, and calls neither "reproduced".
+    from ipl.site.render import ARTIFACT_BY_ID, Evidence, artifact_status
+
+    config = dict(CONFIG, scale="smoke")
+    status = artifact_status(cwd, config, Evidence(cwd, config), ARTIFACT_BY_ID["table6"])
+    assert status["scale"] == "quick" and status["state"] == "quick scale"
+    assert status["files"] == ["results/quick/table6.csv"]
+
+
+def test_current_scale_target_is_a_copy_of_the_scale_folder(tmp_path):
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "-n", "results/table6.csv", "results/curves/table6.csv", "--config", "scale=smoke")
+    text = out.stdout + out.stderr
+    assert "results/smoke/table6.csv" in text and "results/smoke/curves/table6.csv" in text
+    assert {"current_scale", "current_scale_curves"} <= set(job_counts(text))
+
+
+@pytest.mark.slow
+def test_dataset_is_judged_by_content_not_mtime(smoke_workdir):
+    """A byte-identical regenerated dataset retrains nothing; a missing one neither (the published
+    runs stand); one whose content differs from what the runs recorded retrains exactly its runs."""
+    cwd = smoke_workdir
+    dataset = cwd / "results/data/tiny/drawer-open-v3-seed0.h5"
+    original = dataset.read_bytes()
+    targets = ["results/table6.csv", "--config", "scale=smoke"]
+
+    def planned_training():
+        out = snakemake(cwd, "-n", *targets)
+        counts = job_counts(out.stdout + out.stderr)
+        return {rule: n for rule, n in counts.items() if rule.startswith("train_") or rule in ("make_dataset", "dataset_changed")}
+
+    try:
+        dataset.touch()  # newer than every run, same content
+        assert planned_training() == {}
+        dataset.unlink()  # a fresh clone: no datasets, published runs
+        assert planned_training() == {}
+        dataset.write_bytes(original + b"changed")
+        planned = planned_training()
+        assert planned.pop("dataset_changed") == 1
+        assert planned and all("drawer_open" in rule for rule in planned), planned
+    finally:
+        dataset.write_bytes(original)
+    assert planned_training() == {}
+
+
+def test_finished_only_aggregates_without_training(tmp_path):
+    """A campaign published in pieces: `finished_only=True` tables the finished runs, trains nothing."""
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "-n", "results/table6.csv", "--config", "scale=paper", "finished_only=True")
+    counts = job_counts(out.stdout + out.stderr)
+    assert {"curves", "table6"} <= set(counts)
+    assert not [rule for rule in counts if rule.startswith("train_") or rule == "make_dataset"], counts

@@ -108,27 +108,31 @@ ABLATIONS = {
 }
 
 
-def result_experiments(path: str) -> tuple[str, ...]:
-    """The experiments whose runs a result file is made from (() for Tables 4/5: the configs)."""
-    stem = Path(path).stem
-    if Path(path).parent.name == "curves":
-        return (stem,)
-    if stem in FIGURE_CURVES:
-        return tuple(FIGURE_CURVES[stem])
-    if stem == "table1":
-        return tuple(TABLE1_EXPERIMENTS.values())
-    if stem.startswith("table1_"):
-        return (TABLE1_EXPERIMENTS.get(stem.split("_", 1)[1], stem),)
-    if stem in ("table4", "table5"):
-        return ()
-    return (stem,)  # table2, table6, controls and the fig6_* ablation tables share their experiment's name
+# Rendered from the configs, not from runs: the same at every scale, so at the top of results/.
+SCALE_FREE = ("results/table4.csv", "results/table5.csv")
+
+
+def scale_order(config: dict) -> list[str]:
+    """The scales an artifact is looked for in, best evidence first: the paper's protocol, then the
+    other configured scales in config order, smoke last (it only exercises the code)."""
+    names = list(config["scales"])
+    return sorted(names, key=lambda s: (s != "paper", s == "smoke", names.index(s)))
+
+
+def at_scale(path: str, scale: str | None) -> str:
+    """results/<name> -> results/<scale>/<name>, where the pipeline writes each scale's results
+    (workflow/rules/aggregate.smk); Tables 4 and 5 have no scale."""
+    if path in SCALE_FREE or scale is None:
+        return path
+    return f"results/{scale}/" + path.removeprefix("results/")
 
 
 def result_files(config: dict) -> list[str]:
-    files = [f"results/{name}.csv" for name in RESULT_TABLES]
-    files += [f"results/{fig}.{ext}" for fig in FIGURES for ext in ("png", "pdf")]
-    files += [f"results/curves/{experiment}.csv" for experiment in config["experiments"]]
-    return files
+    """Every result file the site may read, at every configured scale."""
+    names = [f"{name}.csv" for name in RESULT_TABLES if f"results/{name}.csv" not in SCALE_FREE]
+    names += [f"{fig}.{ext}" for fig in FIGURES for ext in ("png", "pdf")]
+    names += [f"curves/{experiment}.csv" for experiment in config["experiments"]]
+    return list(SCALE_FREE) + [f"results/{scale}/{name}" for scale in config["scales"] for name in names]
 
 
 # ------------------------------------------------------------------------------------------------
@@ -182,19 +186,6 @@ def missing_data(root: Path, config: dict, experiments, registry: dict | None = 
                           "source": (registry.get(f) or {}).get("source"), "present": f not in missing}
     return {"files": [describe(f) for f in files], "missing": [describe(f) for f in missing],
             "resources": config["benchmark"]["resources"]}
-
-
-def file_scale(path: Path) -> str | None:
-    """The ``scale`` a results CSV was made at (None: no scale column, e.g. Tables 4/5)."""
-    try:
-        scales = pd.read_csv(path, usecols=["scale"])["scale"].dropna().astype(str).unique()
-    except (ValueError, pd.errors.EmptyDataError):
-        return None
-    return ",".join(sorted(scales)) if len(scales) else None
-
-
-# ------------------------------------------------------------------------------------------------
-# Formatting (jinja2 filters)
 
 
 def _missing(value) -> bool:
@@ -431,14 +422,30 @@ def _values(runs: list[dict], getter) -> list:
 # Artifacts: status and what was run
 
 
-def _table(root: Path, name: str) -> pd.DataFrame | None:
-    path = root / "results" / f"{name}.csv"
+def _table(root: Path, name: str, scale: str | None = None) -> pd.DataFrame | None:
+    path = root / at_scale(f"results/{name}.csv", scale)
     return pd.read_csv(path) if path.is_file() else None
 
 
-def _curves_meta(root: Path, experiment: str) -> dict:
-    """Scale and variant recorded in results/curves/<experiment>.csv (if it exists)."""
-    path = root / "results" / "curves" / f"{experiment}.csv"
+def best_located(root: Path, config: dict, path: str) -> Path:
+    """``path`` at the best scale (``scale_order``) where it exists (else at the first scale)."""
+    candidates = [root / at_scale(path, scale) for scale in scale_order(config)]
+    return next((c for c in candidates if c.is_file()), candidates[0])
+
+
+def artifact_scale(root: Path, config: dict, artifact: Artifact) -> str | None:
+    """The scale whose results the artifact's page shows: the best (``scale_order``) at which any of
+    its result files or curves exists; None when there are none at any scale."""
+    for scale in scale_order(config):
+        files = [*artifact.outputs, *artifact.parts, *(f"results/curves/{e}.csv" for e in artifact.experiments)]
+        if any((root / at_scale(f, scale)).is_file() for f in files):
+            return scale
+    return None
+
+
+def _curves_meta(root: Path, experiment: str, scale: str | None = None) -> dict:
+    """Scale and variant recorded in results/<scale>/curves/<experiment>.csv (if it exists)."""
+    path = root / at_scale(f"results/curves/{experiment}.csv", scale)
     if not path.is_file():
         return {}
     columns = [c for c in ("scale", "variant") if c in pd.read_csv(path, nrows=0).columns]
@@ -527,8 +534,10 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
                     registry: dict | None = None) -> dict:
     """Every field of one status-matrix row, and the run details its page shows."""
     root = Path(root)
+    located = artifact_scale(root, config, artifact) if artifact.kind != "hyperparameters" else None
     info = {"artifact": artifact, "id": artifact.id, "title": artifact.title, "what": artifact.what,
-            "page": artifact.page, "exists": all((root / o).is_file() for o in artifact.outputs),
+            "page": artifact.page, "exists": all((root / at_scale(o, located)).is_file() for o in artifact.outputs),
+            "files": [at_scale(o, located) for o in artifact.outputs],
             "scale": None, "variant": None, "runs": [], "done": 0, "planned": 0, "finished": None,
             "revisions": [], "cost": None, "datasets": [], "jobs": [], "verdicts": None, "note": None,
             "scale_info": None, "data": {"files": [], "missing": [], "resources": None}, "parts": []}
@@ -544,20 +553,16 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
 
     data = missing_data(root, config, artifact.experiments, registry)
     info["data"] = data
-    parts = [p for p in artifact.parts if (root / p).is_file()]
+    parts = [at_scale(p, located) for p in artifact.parts if (root / at_scale(p, located)).is_file()]
     info["parts"] = parts
-    curves = _curves_meta(root, artifact.experiments[0])
+    curves = _curves_meta(root, artifact.experiments[0], located)
     table = None
     if artifact.target.endswith(".csv"):
-        table = _table(root, Path(artifact.target).stem)
+        table = _table(root, Path(artifact.target).stem, located)
         if table is None and parts:
             table = pd.concat([pd.read_csv(root / p) for p in parts], ignore_index=True)
-    scale = None
-    if table is not None and "scale" in table and table["scale"].notna().any():
-        scale = ",".join(sorted(table["scale"].dropna().astype(str).unique()))
-    scale = scale or curves.get("scale") or next(
-        (m["scale"] for m in (_curves_meta(root, e) for e in artifact.experiments[1:]) if m.get("scale")), None
-    ) or config["scale"]
+    # Nothing at any scale yet: the page describes what the configured scale would run.
+    scale = located or config["scale"]
     variant = evidence.pick_variant(artifact.experiments, scale, curves.get("variant")) \
         if scale in config["scales"] else config.get("variant", "paper")
     runs = evidence.runs(artifact.experiments, scale, variant) if scale in config["scales"] else []
@@ -582,8 +587,12 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
         info.update(state="not yet", reason=no_data or "not run yet")
     elif len(done) < len(runs):
         info.update(state="partial", reason=f"{len(runs) - len(done)} of {len(runs)} runs are missing")
-    else:
+    elif scale == "paper":
         info.update(state="reproduced", reason=None)
+    else:
+        # Complete, but not at the paper's protocol: never called "reproduced" (smoke: numbers mean nothing).
+        info.update(state=f"{scale} scale", reason="smoke run: exercises the code, its numbers mean nothing"
+                    if scale == "smoke" else f"at the {scale} scale, not the paper's protocol")
     return info
 
 
@@ -789,8 +798,9 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
 
     # Downloads: every results CSV, the paper's numbers, and indexes of runs and jobs.
     downloads = []
-    sources = [root / "results" / f"{name}.csv" for name in RESULT_TABLES]
-    sources += sorted((root / "results" / "curves").glob("*.csv")) if (root / "results" / "curves").is_dir() else []
+    # Each file at the best scale it exists at (the one its page shows, see ``artifact_scale``).
+    sources = [best_located(root, config, f"results/{name}.csv") for name in RESULT_TABLES]
+    sources += [best_located(root, config, f"results/curves/{e}.csv") for e in config["experiments"]]
     for source in sources:
         if source.is_file():
             name = source.name if source.parent.name != "curves" else f"curves-{source.name}"
@@ -812,7 +822,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
 
     figures = {}
     for fig in FIGURES:
-        files = {ext: root / "results" / f"{fig}.{ext}" for ext in ("png", "pdf")}
+        files = {ext: root / at_scale(f"results/{fig}.{ext}", by_id[fig]["scale"]) for ext in ("png", "pdf")}
         if all(f.is_file() for f in files.values()):
             for ext, source in files.items():
                 shutil.copy(source, out_dir / "assets" / "figures" / f"{fig}.{ext}")
@@ -837,7 +847,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
 
     for table_id in ("table6", "table2", "controls"):
         status = by_id[table_id]
-        table = _table(root, table_id)
+        table = _table(root, table_id, status["scale"])
         rows = _cell_rows(table) if table is not None else []
         write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
               protocol=run_protocol(status["runs"]), has_paper=table_id != "controls",
@@ -852,7 +862,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
               hparams=_hparam_sources(), official=_official_changes() if table_id == "table5" else {})
 
     status = by_id["table1"]
-    table = _table(root, "table1")
+    table = _table(root, "table1", status["scale"])
     if table is None and status["parts"]:
         table = pd.concat([pd.read_csv(root / p) for p in status["parts"]], ignore_index=True)
     rows = _cell_rows(table) if table is not None else []
@@ -865,7 +875,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
         ablations = []
         for name in FIGURE_CURVES[fig] if fig.startswith("fig6") else ():
             param, label = ABLATIONS[name]
-            table = _table(root, name)
+            table = _table(root, name, status["scale"])
             ablations.append({"name": name, "param": param, "label": label,
                               "metric": _metric_label(table),
                               "rows": _cell_rows(table, (param,)) if table is not None else []})

@@ -1,4 +1,6 @@
 # Learning curves -> long-format CSVs -> the paper's tables (statistics in ipl.analysis).
+# Every scale writes under its own results/<scale>/ (OUT, common.smk); results/<name> is the copy for
+# the configured scale (rule current_scale), so a smoke run never touches the published quick tables.
 from ipl.analysis.tables import TABLE1_EXPERIMENTS
 
 
@@ -6,53 +8,53 @@ rule curves:
     input:
         lambda wc: curves_of(wc.experiment),
     output:
-        "results/curves/{experiment}.csv",
+        f"{OUT}/curves/{{experiment}}.csv",
     params:
         records=lambda wc: records_json(wc.experiment),
     log:
-        "results/logs/aggregate/curves_{experiment}.log",
+        f"results/logs/{SCALE}/aggregate/curves_{{experiment}}.log",
     script:
         "../scripts/collect_curves.py"
 
 
 rule table6:
     input:
-        curves="results/curves/table6.csv",
+        curves=f"{OUT}/curves/table6.csv",
         paper="workflow/resources/paper_results.csv",
     output:
-        "results/table6.csv",
+        f"{OUT}/table6.csv",
     params:
         table="table6",
     log:
-        "results/logs/aggregate/table6.log",
+        f"results/logs/{SCALE}/aggregate/table6.log",
     script:
         "../scripts/make_table.py"
 
 
 rule table2:
     input:
-        curves="results/curves/table2.csv",
+        curves=f"{OUT}/curves/table2.csv",
         paper="workflow/resources/paper_results.csv",
     output:
-        "results/table2.csv",
+        f"{OUT}/table2.csv",
     params:
         table="table2",
     log:
-        "results/logs/aggregate/table2.log",
+        f"results/logs/{SCALE}/aggregate/table2.log",
     script:
         "../scripts/make_table.py"
 
 
 rule table1:
     input:
-        curves=["results/curves/fig3.csv", "results/curves/fig4.csv"],
+        curves=[f"{OUT}/curves/fig3.csv", f"{OUT}/curves/fig4.csv"],
         paper="workflow/resources/paper_results.csv",
     output:
-        "results/table1.csv",
+        f"{OUT}/table1.csv",
     params:
         table="table1",
     log:
-        "results/logs/aggregate/table1.log",
+        f"results/logs/{SCALE}/aggregate/table1.log",
     script:
         "../scripts/make_table.py"
 
@@ -62,44 +64,44 @@ rule table1:
 #   snakemake --cores 2 results/table1_robomimic.csv (Figure 4's runs)
 rule table1_benchmark:
     input:
-        curves=lambda wc: f"results/curves/{TABLE1_EXPERIMENTS[wc.benchmark]}.csv",
+        curves=lambda wc: f"{OUT}/curves/{TABLE1_EXPERIMENTS[wc.benchmark]}.csv",
         paper="workflow/resources/paper_results.csv",
     output:
-        "results/table1_{benchmark}.csv",
+        f"{OUT}/table1_{{benchmark}}.csv",
     wildcard_constraints:
         benchmark="d4rl|robomimic",
     params:
         table=lambda wc: f"table1_{wc.benchmark}",
     log:
-        "results/logs/aggregate/table1_{benchmark}.log",
+        f"results/logs/{SCALE}/aggregate/table1_{{benchmark}}.log",
     script:
         "../scripts/make_table.py"
 
 
 rule controls_table:
     input:
-        curves="results/curves/controls.csv",
+        curves=f"{OUT}/curves/controls.csv",
     output:
-        "results/controls.csv",
+        f"{OUT}/controls.csv",
     params:
         table="controls",
     log:
-        "results/logs/aggregate/controls.log",
+        f"results/logs/{SCALE}/aggregate/controls.log",
     script:
         "../scripts/make_table.py"
 
 
 rule ablation_table:
     input:
-        curves="results/curves/fig6_{param}.csv",
+        curves=f"{OUT}/curves/fig6_{{param}}.csv",
     output:
-        "results/fig6_{param}.csv",
+        f"{OUT}/fig6_{{param}}.csv",
     wildcard_constraints:
         param="lambda|reward_steps|d4rl_lambda|d4rl_reward_steps",
     params:
         table=lambda wc: "ablation_" + wc.param,
     log:
-        "results/logs/aggregate/fig6_{param}.log",
+        f"results/logs/{SCALE}/aggregate/fig6_{{param}}.log",
     script:
         "../scripts/make_table.py"
 

@@ -21,3 +21,17 @@ rule make_dataset:
         "{PYTHON} -m ipl make-data --task {wildcards.task} --seed {wildcards.seed} --out {output}"
         " --episodes-per-block {params.data[episodes_per_block]} --episode-length {params.data[episode_length]}"
         " --pool-size {params.data[pool_size]} --no-progress > {log} 2>&1"
+
+
+# A dataset whose content differs from the one its finished runs recorded (common.smk, job_inputs):
+# this stamp is what makes Snakemake retrain them.
+rule dataset_changed:
+    input:
+        "results/data/{profile}/{name}.h5",
+    output:
+        temp("results/data/{profile}/{name}.h5.changed-{digest}"),
+    wildcard_constraints:
+        digest=r"[0-9a-f]{16}",
+    localrule: True
+    shell:
+        "echo 'content changed since the runs that read it; they retrain' > {output}"

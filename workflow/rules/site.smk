@@ -4,19 +4,10 @@ import hashlib
 import os
 from pathlib import Path
 
-from ipl.site.render import (
-    ARTIFACTS,
-    EXTERNAL_REGISTRY,
-    FIGURE_CURVES,
-    file_scale,
-    missing_data,
-    result_experiments,
-    result_files,
-)
+from ipl.site.render import ARTIFACTS, EXTERNAL_REGISTRY, missing_data, result_files
 
 SITE_TEMPLATES = "workflow/templates"
 ALWAYS = ["results/table4.csv", "results/table5.csv"]  # rendered from the configs: cheap, never trains
-# FIGURE_CURVES (figure -> the curves it is drawn from) mirrors workflow/rules/figures.smk.
 
 
 def _external_state():
@@ -29,31 +20,14 @@ def _external_state():
 
 
 def _site_results():
-    """Existing result files, split into those made at this run's scale and the rest.
+    """Every existing result file, at every scale (results/<scale>/...).
 
-    No result file is declared as an input of the site (only Tables 4 and 5, rendered from the
-    configs): a declared result drags its producing jobs into the DAG, and Snakemake reruns them
-    when their params or code changed since the result was made (e.g. after a code update), which
-    means retraining. The pages read the files and the site rule fingerprints their contents, so it
-    rebuilds when a result changes and never trains. A missing file's page says "not yet"; a
-    benchmark result whose external files are not in the resources folder says so."""
-    same, other = list(ALWAYS), []
-    no_data = {e for e in config["experiments"] if missing_data(Path.cwd(), config, [e], {})["missing"]}
-    for path in result_files(config):
-        if path in ALWAYS or not os.path.exists(path):
-            continue
-        if no_data & set(result_experiments(path)):
-            other.append(path)
-            continue
-        if path.endswith(".csv"):
-            scale = file_scale(Path(path))
-        else:  # a figure has the scale of the curves it is drawn from
-            curves = [f"results/curves/{c}.csv" for c in FIGURE_CURVES[Path(path).stem]]
-            scales = {file_scale(Path(c)) for c in curves if os.path.exists(c)}
-            scale = ",".join(sorted(s for s in scales if s)) or None
-        # An unknown scale (no runs, or a figure without its curves) is not declared either.
-        (same if scale == SCALE else other).append(path)
-    return same, other
+    None is declared as an input of the site (only Tables 4 and 5, rendered from the configs): a
+    declared result drags its producing jobs into the DAG, and Snakemake reruns them when their
+    params or code changed since the result was made (e.g. after a code update), which means
+    retraining. The pages read the files and the site rule fingerprints their contents, so it
+    rebuilds when a result changes and never trains. A missing file's page says "not yet"."""
+    return [p for p in result_files(config) if p not in ALWAYS and os.path.exists(p)]
 
 
 def _fingerprint(paths):
@@ -80,7 +54,7 @@ rule site_pages:
         docs=directory("site"),
     params:
         templates=SITE_TEMPLATES,
-        results=lambda wc: _fingerprint([p for p in sum(_site_results(), []) if p not in ALWAYS]),
+        results=lambda wc: _fingerprint(_site_results()),
         external=lambda wc: hashlib.sha256(_external_state().encode()).hexdigest(),
     log:
         "results/logs/site/pages.log",

@@ -8,7 +8,7 @@ for job in TRAIN_JOBS:
         name:
             job.name
         input:
-            job.inputs,
+            job_inputs(job),
         output:
             curves=job.curves,
             metas=job.metas,

@@ -16,6 +16,11 @@ properties:
     type: integer
     minimum: 1
     description: runs per training job for every scale (overrides scales.<scale>.group_size)
+  finished_only:
+    type: boolean
+    description: >-
+      aggregate the runs that have finished (curve.csv and meta.json) and train nothing: a partial
+      table or figure from a campaign that runs in pieces; its page says how many runs are missing
   scales:
     type: object
     additionalProperties:

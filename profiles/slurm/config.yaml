@@ -1,10 +1,13 @@
 # SLURM through snakemake-executor-plugin-slurm:
-#   snakemake --workflow-profile workflow/profiles/slurm results/table6.csv
+#   snakemake --workflow-profile profiles/slurm results/table6.csv
 # Set your account/partition below (or with --default-resources on the command line).
 executor: slurm
 jobs: 200
 latency-wait: 60
 rerun-incomplete: true
+# Not 'input': a finished run's dataset is declared only while it exists (a fresh clone has none), so
+# its input set may change without its data changing; content is checked instead (rules/common.smk).
+rerun-triggers: [mtime, params, software-env, code]
 keep-going: true
 printshellcmds: true
 default-resources:
