@@ -76,6 +76,7 @@ class MetaWorldEvaluator(PooledEvaluator):
         self.max_episode_steps = max_episode_steps
         self.stop_on_success = stop_on_success
         self.configurations = eval_configurations(task, seed, episodes)
+        self.start_observations = None  # (episodes, obs_dim) first observation of each episode, once evaluated
         self._make_pool(runs, episodes, max_envs, lambda: make_env(task))
         limit = min(env.max_path_length for env in self.envs)
         if max_episode_steps > limit:
@@ -87,6 +88,9 @@ class MetaWorldEvaluator(PooledEvaluator):
         for env, episode in zip(envs, episodes):
             set_configuration(env, self.configurations[episode])
         first_obs = np.stack([env.reset()[0] for env in envs]).astype(np.float32)
+        if self.start_observations is None:
+            self.start_observations = np.zeros((self.episodes, first_obs.shape[-1]), dtype=np.float32)
+        self.start_observations[episodes] = first_obs  # the same at every evaluation (fixed configurations)
         obs = np.zeros((self.runs, self.episodes, first_obs.shape[-1]), dtype=np.float32)
         obs[runs, episodes] = first_obs
         active = np.ones(len(wave), dtype=bool)

@@ -323,9 +323,14 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
             result = evaluator.evaluate(agent.act)
             timings["eval_seconds"] += time.time() - t0
             timings["eval_env_steps"] += result.env_steps
+            start_value = None
+            if getattr(evaluator, "start_observations", None) is not None and hasattr(agent, "state_value"):
+                starts = torch.from_numpy(evaluator.start_observations).expand(len(configs), -1, -1)
+                start_value = agent.state_value(starts).mean(dim=1)
             for run in range(len(configs)):
                 rows[run].append({
                     "step": step_index,
+                    **({} if start_value is None else {"diag_start_value": float(start_value[run])}),
                     "success_rate": float(result.success_rate[run]),
                     "episode_return": float(result.episode_return[run]),
                     **({} if result.normalised_score is None else {"normalised_score": float(result.normalised_score[run])}),

@@ -93,6 +93,23 @@ class Agent(nn.Module):
             g.set_state(g_state)
 
 
+@torch.no_grad()
+def policy_diagnostics(advantage: torch.Tensor, weights: torch.Tensor, log_prob_data: torch.Tensor,
+                       log_std: torch.Tensor, max_weight: float) -> dict[str, torch.Tensor]:
+    """Per-run statistics of the AWR policy step, logged beside the losses (issue: why an update
+    learns nothing): how large the advantages are, how many weights sit at the clip or near 0
+    (a degenerate, filtered-BC regime), and how well the policy explains the data actions."""
+    flat = lambda x: x.reshape(x.shape[0], -1)  # noqa: E731
+    return {
+        "diag_advantage_mean": flat(advantage).mean(dim=1),
+        "diag_advantage_std": flat(advantage).std(dim=1),
+        "diag_weight_at_clip": (flat(weights) >= max_weight).double().mean(dim=1),
+        "diag_weight_below_0.01": (flat(weights) < 0.01).double().mean(dim=1),
+        "diag_log_prob_data": flat(log_prob_data).mean(dim=1),
+        "diag_log_std": flat(log_std).mean(dim=1),
+    }
+
+
 def flatten_windows(x: torch.Tensor) -> torch.Tensor:
     """(K, 2, B, T, *features) -> (K, 2·B·T, *features): merge the segment, pair and time dims."""
     return x.reshape(x.shape[0], -1, *x.shape[4:])

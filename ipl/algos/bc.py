@@ -15,6 +15,8 @@ class BC(Agent):
 
     def update(self, batch, step_index):
         obs, actions = flatten_windows(batch.obs), flatten_windows(batch.actions)
-        actor_loss = losses.mean_per_run(-self.actor.log_prob(obs, actions))
+        log_prob = self.actor.log_prob(obs, actions)
+        actor_loss = losses.mean_per_run(-log_prob)
         step(self.optimizers["actor"], actor_loss)
-        return {"loss_actor": actor_loss.detach()}
+        return {"loss_actor": actor_loss.detach(), "diag_log_prob_data": losses.mean_per_run(log_prob.detach()),
+                "diag_log_std": losses.mean_per_run(self.actor.log_std.detach())}

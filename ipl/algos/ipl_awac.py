@@ -10,7 +10,7 @@ from __future__ import annotations
 import torch
 
 from ipl import losses
-from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, step
+from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, policy_diagnostics, step
 from ipl.networks import Critic
 
 
@@ -34,6 +34,11 @@ class IPLAWAC(Agent):
         if self.config["algo"].get("next_value", "mean") == "min":
             return q.min(dim=1).values
         return q.mean(dim=1)
+
+    @torch.no_grad()
+    def state_value(self, obs: torch.Tensor) -> torch.Tensor:
+        """Q(s, mean action) per run, (K, n): this variant has no V; logged at the evaluation start states."""
+        return self._aggregate(self.critic(obs, self.actor.mean(obs)))
 
     def update(self, batch, step_index):
         algo = self.config["algo"]
@@ -60,11 +65,14 @@ class IPLAWAC(Agent):
             policy_actions = self.actor.sample(obs, self.standard_normal(obs.shape[1:-1] + (self.act_dim,)))
             advantage = q_data - self.critic(obs, policy_actions).mean(dim=1)
             weights = losses.awr_weights(advantage, algo["beta"], algo["max_weight"])
-        actor_loss = losses.mean_per_run(-weights * self.actor.log_prob(obs, actions))
+        log_prob = self.actor.log_prob(obs, actions)
+        actor_loss = losses.mean_per_run(-weights * log_prob)
         step(self.optimizers["actor"], actor_loss)
 
         self.soft_update(self.critic_target, self.critic)
         return {
+            **policy_diagnostics(advantage, weights, log_prob, self.actor.log_std, algo["max_weight"]),
+            "diag_q": losses.mean_per_run(q_data),
             "loss_preference": preference_loss.detach(),
             "loss_regulariser": regulariser.detach(),
             "loss_actor": actor_loss.detach(),

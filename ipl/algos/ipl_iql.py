@@ -13,7 +13,7 @@ from __future__ import annotations
 import torch
 
 from ipl import losses
-from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, step
+from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, policy_diagnostics, step
 from ipl.networks import Critic, ValueNet
 
 
@@ -36,6 +36,11 @@ class IPLIQL(Agent):
         algo = config["algo"]
         # λ may differ per run when runs with different λ share one process: shape (K,).
         self.register_buffer("lam", torch.full((self.runs,), float(algo["lam"])))
+
+    @torch.no_grad()
+    def state_value(self, obs: torch.Tensor) -> torch.Tensor:
+        """V(s) per run, (K, n): logged at the evaluation start states."""
+        return self.value(obs)
 
     def implied_reward(self, obs, actions, next_obs, discount) -> torch.Tensor:
         """r = Q(s,a) − γ_t·V(s′) per critic, (K, E, N); V(s′) from the online value net, no gradient.
@@ -88,11 +93,15 @@ class IPLIQL(Agent):
         with torch.no_grad():
             advantage = target_q - self.value(obs)
             weights = losses.awr_weights(advantage, algo["beta"], algo["max_weight"])
-        actor_loss = balanced(-weights * self.actor.log_prob(obs, actions))
+        log_prob = self.actor.log_prob(obs, actions)
+        actor_loss = balanced(-weights * log_prob)
         step(self.optimizers["actor"], actor_loss)
 
         self.soft_update(self.critic_target, self.critic)
         return {
+            **policy_diagnostics(advantage, weights, log_prob, self.actor.log_std, algo["max_weight"]),
+            "diag_q": losses.mean_per_run(target_q),
+            "diag_v": losses.mean_per_run(value.detach()),
             "loss_preference": preference_loss.detach(),
             "loss_regulariser": regulariser.detach(),
             "loss_value": value_loss.detach(),

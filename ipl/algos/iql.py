@@ -14,7 +14,7 @@ from __future__ import annotations
 import torch
 
 from ipl import losses
-from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, step
+from ipl.algos.base import Agent, flatten_windows, frozen_copy, make_adam, policy_diagnostics, step
 from ipl.networks import Critic, ValueNet
 
 
@@ -40,6 +40,11 @@ class IQL(Agent):
                 self.optimizers["actor"], lambda s: losses.cosine_lr_factor(s, total)
             )
 
+    @torch.no_grad()
+    def state_value(self, obs: torch.Tensor) -> torch.Tensor:
+        """V(s) per run, (K, n): logged at the evaluation start states."""
+        return self.value(obs)
+
     def transition_rewards(self, batch, step_index, obs, actions, true_rewards) -> tuple[torch.Tensor, dict]:
         """Rewards (K, N) of the flattened window transitions, and any extra logs."""
         raise NotImplementedError
@@ -64,8 +69,10 @@ class IQL(Agent):
         value_loss = losses.mean_per_run(losses.expectile_loss(target_q - value, algo["expectile"]))
         step(self.optimizers["value"], value_loss)
 
-        weights = losses.awr_weights(target_q - value.detach(), algo["beta"], algo["max_weight"])
-        actor_loss = losses.mean_per_run(-weights * self.actor.log_prob(obs, actions))
+        advantage = target_q - value.detach()
+        weights = losses.awr_weights(advantage, algo["beta"], algo["max_weight"])
+        log_prob = self.actor.log_prob(obs, actions)
+        actor_loss = losses.mean_per_run(-weights * log_prob)
         step(self.optimizers["actor"], actor_loss)
         if "actor" in self.schedulers:
             self.schedulers["actor"].step()
@@ -79,6 +86,10 @@ class IQL(Agent):
         self.soft_update(self.critic_target, self.critic)
         return {
             **logs,
+            **policy_diagnostics(advantage, weights, log_prob, self.actor.log_std, algo["max_weight"]),
+            "diag_q": losses.mean_per_run(target_q),
+            "diag_v": losses.mean_per_run(value.detach()),
+            "diag_td_error": losses.mean_per_run((q.detach() - td_target[:, None]).abs()),
             "loss_value": value_loss.detach(),
             "loss_actor": actor_loss.detach(),
             "loss_critic": critic_loss.detach(),
