@@ -222,26 +222,57 @@ def test_write_long_csv_roundtrip_without_leftovers(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "paper_mean, paper_std, ours, low, high, expected",
+    "paper_mean, paper_std, ours, ours_std, n_seeds, expected",
     [
-        (50.0, 1.0, 60.0, 45.0, 55.0, "agrees"),  # inside the CI, outside one std
-        (50.0, 12.0, 60.0, 60.0, 60.0, "agrees"),  # outside the CI, within one std
-        (50.0, 10.0, 60.0, 55.0, 65.0, "agrees"),  # exactly one std away counts as within
-        (50.0, 5.0, 60.0, 55.0, 65.0, "differs"),
-        (float("nan"), float("nan"), 60.0, 55.0, 65.0, "no paper value"),
-        (50.0, 5.0, float("nan"), float("nan"), float("nan"), "no runs"),
+        # The drawer-open IPL-AWAC 500 cell: SE ours 42.4/√2 = 29.98, paper 11.3/√4 = 5.65,
+        # Welch df ≈ 2.1, t ≈ 4.1: the 95% interval of −59.8 is about ±125 -> contains 0, but the gap
+        # is far above 10 points -> inconclusive (it "agreed" under the old IQM-CI rule).
+        (89.8, 11.3, 30.0, 42.4, 3, "inconclusive"),
+        # 0 on every seed against 13.4 ± 13.9: −13.4 ± t(4) 2.776 × 6.95 = [−32.7, 5.9] -> not
+        # significant, but 13.4 > 10 points -> inconclusive, not "agrees".
+        (13.4, 13.9, 0.0, 0.0, 3, "inconclusive"),
+        # 0 against 99.5 ± 0.9: −99.5 ± 2.776 × 0.45 -> excludes 0 -> differs.
+        (99.5, 0.9, 0.0, 0.0, 3, "differs"),
+        # 96.7 ± 4.7 over 3 seeds against 95.8 ± 5.2: our interval ± 4.303 × 3.32 = ± 14.3 (<= 15),
+        # gap 0.9, Welch interval ≈ 0.9 ± 11.4 -> agrees.
+        (95.8, 5.2, 96.7, 4.7, 3, "agrees"),
+        # A small gap (2) but our interval is ± 4.303 × 7.07 = ± 30.4 -> too wide to tell.
+        (50.0, 10.0, 52.0, 10.0, 3, "inconclusive"),
+        # One seed has no spread to estimate -> inconclusive whatever the values.
+        (50.0, 10.0, 50.0, 0.0, 1, "inconclusive"),
+        # No spread on either side: equal means agree, different means differ.
+        (50.0, 0.0, 50.0, 0.0, 5, "agrees"),
+        (50.0, 0.0, 60.0, 0.0, 5, "differs"),
+        # A gap of exactly the 10-point tolerance, not significant (± 2.776 × 10), ours exact -> agrees.
+        (50.0, 20.0, 60.0, 0.0, 5, "agrees"),
+        (float("nan"), float("nan"), 60.0, 5.0, 3, "no paper value"),
+        (50.0, 5.0, float("nan"), float("nan"), 0, "no runs"),
     ],
 )
-def test_verdict(paper_mean, paper_std, ours, low, high, expected):
-    assert tables.verdict(paper_mean, paper_std, ours, low, high) == expected
+def test_verdict(paper_mean, paper_std, ours, ours_std, n_seeds, expected):
+    assert tables.verdict(paper_mean, paper_std, ours, ours_std, n_seeds) == expected
+
+
+def test_comparison_intervals_by_hand():
+    # 0 ± 0 over 3 seeds against 13.4 ± 13.9 over 5: only the paper side is uncertain, df = 4.
+    c = stats.compare_means(13.4, 13.9, 0.0, 0.0, 3)
+    half = 2.7764451 * 13.9 / 2
+    assert (c.diff_low, c.diff_high) == (pytest.approx(-13.4 - half), pytest.approx(-13.4 + half))
+    assert (c.ours_low, c.ours_high) == (0.0, 0.0)
+    assert (c.paper_low, c.paper_high) == (pytest.approx(13.4 - half), pytest.approx(13.4 + half))
+    # Ours 30.0 ± 42.4 over 3 seeds: t(2) = 4.3027 times 42.4 / √2.
+    c = stats.compare_means(89.8, 11.3, 30.0, 42.4, 3)
+    assert c.ours_high - 30.0 == pytest.approx(4.3026527 * 42.4 / np.sqrt(2))
+    assert c.diff_low < 0 < c.diff_high and c.verdict == "inconclusive"
+    assert "Welch" in stats.VERDICT_RULE and "inconclusive" in stats.VERDICT_RULE
 
 
 def table6_synthetic(tmp_path):
     cells = [
-        # Paper 99.0 ± 1.0. Ours mean 96.8 (2.2 away > 1 std), IQM of [90, 95, 99, 100, 100] trims one
-        # each end -> 98, and the bootstrap CI (about 91.7 to 100) contains 99 -> agrees via the CI.
+        # Paper 99.0 ± 1.0. Ours 96.8 ± 3.87 (ddof 0) over 5 seeds [90, 95, 99, 100, 100]: our interval
+        # ± 2.776 × 1.93 = ± 5.4, Welch interval of −2.2 about ± 5.3 contains 0 -> agrees. IQM 98.
         table6_meta("button-press-v3", "mr_iql", "2x35", 4000),
-        # Paper 89.8 ± 11.3. Ours 80 on every seed: zero-width CI, but 9.8 <= 11.3 -> agrees via std.
+        # Paper 89.8 ± 11.3. Ours 80 on every seed: −9.8 ± 2.776 × 5.65 contains 0, 9.8 <= 10 -> agrees.
         table6_meta("drawer-open-v3", "ipl_awac", "2x64", 500),
         # Paper 55.8 ± 5.9. Ours 20 everywhere -> differs.
         table6_meta("sweep-into-v3", "mr_iql", "2x64", 1000),
@@ -260,7 +291,7 @@ def test_table6_has_paper_grid_and_verdicts(tmp_path):
     table = tables.table6(df, PAPER_CSV)
     assert len(table) == 48
     expected_columns = ["task", "method", "arch", "query_size", "scale", *stats.CELL_STAT_COLUMNS,
-                        "paper_mean", "paper_std", "paper_source", "diff", "verdict"]
+                        "paper_mean", "paper_std", "paper_source", *tables.COMPARISON_COLUMNS]
     assert list(table.columns) == expected_columns
     assert table["paper_mean"].notna().all() and table["paper_std"].notna().all()
     assert (table["paper_source"] == TABLE6_SOURCE).all()
@@ -641,7 +672,7 @@ def test_table1_hand_computed_values_and_missing_paper_cells(tmp_path):
     table = tables.table1(table1_synthetic(tmp_path), PAPER_CSV)
     expected_columns = ["benchmark", "task", "method", "arch", "query_size", "scale", "metric",
                         *stats.BENCHMARK_STAT_COLUMNS, "paper_mean", "paper_std", "paper_source", "verdict_on",
-                        "diff", "verdict"]
+                        *tables.COMPARISON_COLUMNS]
     assert list(table.columns) == expected_columns
     # The 16 paper cells (IPL and MR on 8 datasets) plus the oracle reference row.
     assert len(table) == 17

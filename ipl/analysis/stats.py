@@ -17,6 +17,7 @@ Conventions (kept in one place so tables and the site agree):
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -360,3 +361,106 @@ def benchmark_cell_table(
         df, by, lambda cell: benchmark_cell_statistics(cell, metric, last_k, confidence, n_resamples, seed),
         BENCHMARK_STAT_COLUMNS, ("n_seeds", "final_step", "last_k", "last_k_first_step"),
     )
+
+
+# --------------------------------------------------------------------------------------------
+# Paper versus ours: the per-cell verdict
+
+PAPER_SEEDS = 5  # the paper reports mean ± std over 5 seeds (Appendix C)
+AGREE_TOLERANCE = 10.0  # points (success-rate % or D4RL score): a smaller difference counts as the same
+MAX_HALF_WIDTH = 15.0  # points: our 95% interval must be at most this wide each side to support "agrees"
+VERDICT_CONFIDENCE = 0.95
+AGREES, INCONCLUSIVE, DIFFERS = "agrees", "inconclusive", "differs"
+NO_PAPER_VALUE, NO_RUNS = "no paper value", "no runs"
+VERDICTS = (AGREES, INCONCLUSIVE, DIFFERS, NO_PAPER_VALUE, NO_RUNS)
+VERDICT_RULE = (
+    f"Both sides are means over seeds with a std over seeds (ddof = 0; the paper's over {PAPER_SEEDS} seeds), "
+    "so each has a standard error std / √(n − 1). A Welch t-test compares the two means: "
+    f"*differs* when its {VERDICT_CONFIDENCE:.0%} interval of the difference excludes 0; "
+    f"*agrees* when it does not, the difference is at most {AGREE_TOLERANCE:g} points "
+    f"and our own {VERDICT_CONFIDENCE:.0%} t-interval is at most ±{MAX_HALF_WIDTH:g} points wide; "
+    "*inconclusive* otherwise (our seeds are too few or too spread to tell, or the gap is large but not "
+    "significant). Fewer than 2 of our seeds is inconclusive."
+)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One cell's ours-versus-paper comparison (all in points, i.e. percent)."""
+
+    diff: float  # ours − paper
+    diff_low: float  # Welch 95% interval of the difference
+    diff_high: float
+    ours_low: float  # our mean's 95% t-interval
+    ours_high: float
+    paper_low: float  # the paper mean's 95% t-interval (from its std over PAPER_SEEDS seeds)
+    paper_high: float
+    verdict: str
+
+
+def standard_error(std: float, n: int) -> float:
+    """Standard error of a mean from a population std (ddof = 0) over ``n`` values: std / √(n − 1)."""
+    return float(std) / math.sqrt(n - 1) if n > 1 else math.inf
+
+
+def _t_quantile(df: float, confidence: float = VERDICT_CONFIDENCE) -> float:
+    return float(scipy_stats.t.ppf(0.5 + confidence / 2, df))
+
+
+def mean_interval(mean: float, std: float, n: int, confidence: float = VERDICT_CONFIDENCE) -> tuple[float, float]:
+    """The t-interval of a mean over ``n`` seeds; infinite for one seed, a point for zero spread."""
+    se = standard_error(std, n)
+    if se == 0:
+        return float(mean), float(mean)
+    if not math.isfinite(se):
+        return -math.inf, math.inf
+    half = _t_quantile(n - 1, confidence) * se
+    return float(mean) - half, float(mean) + half
+
+
+def welch_interval(d: float, se_a: float, n_a: int, se_b: float, n_b: int,
+                   confidence: float = VERDICT_CONFIDENCE) -> tuple[float, float]:
+    """Interval of a difference of two means with Welch–Satterthwaite degrees of freedom."""
+    variance = se_a**2 + se_b**2
+    if variance == 0:
+        return d, d
+    if not math.isfinite(variance):
+        return -math.inf, math.inf
+    df = variance**2 / (se_a**4 / (n_a - 1) + se_b**4 / (n_b - 1))
+    half = _t_quantile(df, confidence) * math.sqrt(variance)
+    return d - half, d + half
+
+
+def compare_means(paper_mean: float, paper_std: float, ours_mean: float, ours_std: float, n_seeds: int,
+                  paper_seeds: int = PAPER_SEEDS) -> Comparison:
+    """The verdict of one cell (rule: :data:`VERDICT_RULE`).
+
+    A missing std counts as 0 (a paper mean without a std is taken as exact).
+    """
+    paper_std = 0.0 if _is_missing(paper_std) else float(paper_std)
+    ours_std = 0.0 if _is_missing(ours_std) else float(ours_std)
+    n = int(n_seeds)
+    d = float(ours_mean) - float(paper_mean)
+    se_paper, se_ours = standard_error(paper_std, paper_seeds), standard_error(ours_std, n)
+    low, high = welch_interval(d, se_ours, n, se_paper, paper_seeds)
+    ours_low, ours_high = mean_interval(ours_mean, ours_std, n)
+    paper_low, paper_high = mean_interval(paper_mean, paper_std, paper_seeds)
+    slack = 1e-9  # so that a value exactly at a limit counts as inside
+    if n < 2:
+        verdict = INCONCLUSIVE
+    elif low > slack or high < -slack:
+        verdict = DIFFERS
+    elif abs(d) <= AGREE_TOLERANCE + slack and (ours_high - ours_low) / 2 <= MAX_HALF_WIDTH + slack:
+        verdict = AGREES
+    else:
+        verdict = INCONCLUSIVE
+    return Comparison(d, low, high, ours_low, ours_high, paper_low, paper_high, verdict)
+
+
+def _is_missing(value) -> bool:
+    if value is None or value is pd.NA:
+        return True
+    try:
+        return math.isnan(float(value))
+    except (TypeError, ValueError):
+        return False

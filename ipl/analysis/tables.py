@@ -25,6 +25,7 @@ from .stats import (
     cell_table,
     infer_metric,
 )
+from .stats import AGREES, DIFFERS, INCONCLUSIVE, NO_PAPER_VALUE, NO_RUNS, compare_means  # noqa: F401
 
 PAPER_RESULTS_CSV = Path(__file__).resolve().parents[2] / "workflow" / "resources" / "paper_results.csv"
 PAPER_COLUMNS = ("table", "task", "method", "arch", "query_size", "mean", "std", "source")
@@ -40,9 +41,9 @@ BENCHMARK_LABELS = {"d4rl": "D4RL", "robomimic": "RoboMimic"}
 TABLE1_METHOD_ORDER = ("ipl_iql", "mr_iql", "oracle_iql")
 _D4RL_TASK = re.compile(r"^(hopper|walker2d|halfcheetah|ant)-")
 
-AGREES, DIFFERS, NO_PAPER_VALUE, NO_RUNS = "agrees", "differs", "no paper value", "no runs"
-# Float slack so that a difference exactly equal to the paper std counts as "within".
-_TOLERANCE = 1e-9
+# Ours versus the paper, per cell (the rule: ipl.analysis.stats.VERDICT_RULE).
+COMPARISON_COLUMNS = ("diff", "diff_ci_low", "diff_ci_high", "ours_ci_low", "ours_ci_high",
+                      "paper_ci_low", "paper_ci_high", "verdict")
 
 
 def write_csv_atomic(df: pd.DataFrame, path: str | os.PathLike) -> Path:
@@ -72,19 +73,29 @@ def load_paper_results(paper_csv: str | os.PathLike | pd.DataFrame = PAPER_RESUL
     return paper
 
 
-def verdict(paper_mean: float, paper_std: float, ours_mean: float, ci_low: float, ci_high: float) -> str:
-    """Compare one cell: "agrees" if the paper mean is inside our IQM CI or within one paper std of our mean."""
-    if _missing(paper_mean):
-        return NO_PAPER_VALUE
-    if _missing(ours_mean):
-        return NO_RUNS
-    inside_ci = (
-        not _missing(ci_low)
-        and not _missing(ci_high)
-        and ci_low - _TOLERANCE <= paper_mean <= ci_high + _TOLERANCE
-    )
-    within_std = not _missing(paper_std) and abs(ours_mean - paper_mean) <= paper_std + _TOLERANCE
-    return AGREES if inside_ci or within_std else DIFFERS
+def verdict(paper_mean: float, paper_std: float, ours_mean: float, ours_std: float, n_seeds: int) -> str:
+    """One cell's verdict: "no paper value" / "no runs" when a side is missing, else
+    :func:`ipl.analysis.stats.compare_means` ("agrees", "inconclusive" or "differs")."""
+    return compare(paper_mean, paper_std, ours_mean, ours_std, n_seeds)["verdict"]
+
+
+def compare(paper_mean, paper_std, ours_mean, ours_std, n_seeds) -> dict:
+    """The comparison columns of one cell (``COMPARISON_COLUMNS``); NaN intervals when a side is missing."""
+    if _missing(paper_mean) or _missing(ours_mean):
+        blank = dict.fromkeys(COMPARISON_COLUMNS[:-1], math.nan)
+        return {**blank, "verdict": NO_PAPER_VALUE if _missing(paper_mean) else NO_RUNS}
+    c = compare_means(paper_mean, paper_std, ours_mean, ours_std, int(n_seeds))
+    return {"diff": c.diff, "diff_ci_low": c.diff_low, "diff_ci_high": c.diff_high,
+            "ours_ci_low": c.ours_low, "ours_ci_high": c.ours_high,
+            "paper_ci_low": c.paper_low, "paper_ci_high": c.paper_high, "verdict": c.verdict}
+
+
+def _with_comparison(merged: pd.DataFrame, mean: str, std: str) -> pd.DataFrame:
+    """Adds ``COMPARISON_COLUMNS``, comparing our ``mean`` ± ``std`` column with the paper's."""
+    rows = [compare(r["paper_mean"], r["paper_std"], r[mean], r[std], r["n_seeds"])
+            for r in merged.to_dict("records")]
+    columns = pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS), index=merged.index)
+    return pd.concat([merged.drop(columns=[c for c in COMPARISON_COLUMNS if c in merged]), columns], axis=1)
 
 
 def _missing(value) -> bool:
@@ -162,13 +173,9 @@ def _compare_with_paper(
     merged["scale"] = resolved_scale
     merged["n_seeds"] = merged["n_seeds"].fillna(0).astype("Int64")
     merged["paper_source"] = merged["paper_source"].fillna("")
-    merged["diff"] = merged["paper_stat_mean"].astype(float) - merged["paper_mean"].astype(float)
-    merged["verdict"] = [
-        verdict(row.paper_mean, row.paper_std, row.paper_stat_mean, row.iqm_ci_low, row.iqm_ci_high)
-        for row in merged.itertuples()
-    ]
+    merged = _with_comparison(merged, "paper_stat_mean", "paper_stat_std")
     columns = CELL_KEYS + ["scale"] + list(CELL_STAT_COLUMNS)
-    columns += ["paper_mean", "paper_std", "paper_source", "diff", "verdict"]
+    columns += ["paper_mean", "paper_std", "paper_source", *COMPARISON_COLUMNS]
     return merged[columns]
 
 
@@ -319,13 +326,9 @@ def table1(
         merged[col] = pd.to_numeric(merged[col]).astype("Int64")
     merged["paper_source"] = merged["paper_source"].fillna("")
     merged["verdict_on"] = "last_k_mean"
-    merged["diff"] = merged["last_k_mean"].astype(float) - merged["paper_mean"].astype(float)
-    merged["verdict"] = [
-        verdict(row.paper_mean, row.paper_std, row.last_k_mean, row.iqm_ci_low, row.iqm_ci_high)
-        for row in merged.itertuples()
-    ]
+    merged = _with_comparison(merged, "last_k_mean", "last_k_std")
     columns = keys + ["scale", "metric", *BENCHMARK_STAT_COLUMNS]
-    columns += ["paper_mean", "paper_std", "paper_source", "verdict_on", "diff", "verdict"]
+    columns += ["paper_mean", "paper_std", "paper_source", "verdict_on", *COMPARISON_COLUMNS]
     return merged[columns]
 
 
