@@ -6,6 +6,8 @@
 #   snakemake --cores 2 site                                  (the results site, into site_html/)
 # Experiments, scales and resources: config/config.yaml.  Profiles: profiles/ (default: used automatically; slurm).
 
+from pathlib import Path
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -23,6 +25,16 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/current_scale.smk"
 include: "workflow/rules/bench.smk"
 include: "workflow/rules/site.smk"
+
+
+onstart:
+    # The projected cost of the training jobs about to run (ipl/cost.py; `python -m ipl cost <target>` before).
+    from ipl.cost import describe, project
+
+    by_name = {job.name: job for job in TRAIN_JOBS}
+    pending = [by_name[j.rule.name] for j in workflow.dag.needrun_jobs() if j.rule.name in by_name]
+    if pending:
+        print(describe(project(config, pending, Path.cwd()), [workflow.cores or 1], "this invocation"), flush=True)
 
 
 rule all:

@@ -6,12 +6,15 @@
   train       train one run (or several as one ensemble) into run folders; resumes from a checkpoint
   fetch       download an external file (D4RL, RoboMimic, Preference Transformer labels) into the
               resources folder and check its SHA-256 (ipl/data/external_files.yaml)
+  cost        projected CPU-hours and wall-clock of a target before running it (ipl/cost.py)
+  replay      retrain one published run from its own config.yaml and compare curves (ipl/replay.py)
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -51,6 +54,15 @@ def _run_configs(args) -> list[dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["cost"]:  # its own parser: targets and Snakemake-style --config KEY=VALUE
+        from ipl.cost import main as cost_main
+
+        return cost_main(argv[1:])
+    if argv[:1] == ["replay"]:
+        from ipl.replay import main as replay_main
+
+        return replay_main(argv[1:])
     parser = argparse.ArgumentParser(prog="ipl", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -116,17 +128,27 @@ def main(argv: list[str] | None = None) -> int:
             for config in _run_configs(args):
                 print(yaml.safe_dump(config, sort_keys=False))
         elif args.command == "train":
-            from ipl.train import train_runs
+            from ipl.train import TrainingInterrupted, train_runs
 
             configs = _run_configs(args)
             if len(args.out) != len(configs):
                 parser.error(f"--out needs one folder per seed ({len(configs)}), got {len(args.out)}")
-            for curve in train_runs(configs, args.out, progress=not args.no_progress):
-                print(curve)
+            # A scheduler's SIGTERM (SLURM cancel or time limit) ends the job like Ctrl-C does.
+            signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+            try:
+                for curve in train_runs(configs, args.out, progress=not args.no_progress):
+                    print(curve)
+            except TrainingInterrupted as stop:
+                print(f"ipl train: {stop}", file=sys.stderr)
+                return 130
     except (ConfigError, DatasetError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     return 0
+
+
+def _raise_keyboard_interrupt(signum, frame):
+    raise KeyboardInterrupt
 
 
 def _fetch(args) -> int:

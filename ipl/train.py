@@ -53,6 +53,42 @@ class TrainingDivergedError(RuntimeError):
     """A loss became NaN or infinite."""
 
 
+class TrainingInterrupted(Exception):
+    """Ctrl-C (or the scheduler's SIGTERM) during training; the last checkpoint is kept."""
+
+    def __init__(self, step: int, checkpoint: Path, checkpoint_step: int | None):
+        self.step, self.checkpoint, self.checkpoint_step = step, checkpoint, checkpoint_step
+        kept = (f"its checkpoint at step {checkpoint_step:,} is kept in {checkpoint}" if checkpoint_step is not None
+                else "no checkpoint had been written yet")
+        super().__init__(f"interrupted at step {step:,}; {kept}; rerun the same command to resume")
+
+
+class ProgressLog:
+    """One plain line every ``every_seconds`` for job logs, where the progress bar is off: step, rate,
+    ETA and the last success rate of each run."""
+
+    def __init__(self, label: str, total: int, start: int, every_seconds: float, enabled: bool):
+        self.label, self.total, self.enabled, self.every = label, total, enabled, every_seconds
+        self.started_at, self.started_step = time.time(), start
+        self.last_print = self.started_at
+        self.last_score = "-"
+
+    def score(self, values) -> None:
+        self.last_score = " ".join(f"{v:.2f}" for v in values)
+
+    def maybe_print(self, step: int) -> None:
+        now = time.time()
+        if not self.enabled or now - self.last_print < self.every:
+            return
+        self.last_print = now
+        rate = (step - self.started_step) / max(now - self.started_at, 1e-9)
+        eta = (self.total - step) / rate if rate > 0 else float("inf")
+        eta_text = "?" if math.isinf(eta) else f"{int(eta // 3600)}h{int(eta % 3600 // 60):02d}m"
+        stamp = datetime.now(timezone.utc).strftime("%H:%M:%S")
+        print(f"[{stamp}] {self.label}: step {step:,}/{self.total:,} ({100 * step / self.total:.1f}%), "
+              f"{rate:.1f} steps/s, ETA {eta_text}, last success {self.last_score}", flush=True)
+
+
 def _flatten(d: dict, prefix=()) -> dict:
     out = {}
     for key, value in d.items():
@@ -247,8 +283,12 @@ def _columns(rows: list[dict]) -> list[str]:
     return first + rest
 
 
-def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: bool = True) -> list[Path]:
-    """Train one or more runs (as one batched ensemble) and write their run folders."""
+def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: bool = True,
+               log_every_seconds: float = 180.0) -> list[Path]:
+    """Train one or more runs (as one batched ensemble) and write their run folders.
+
+    With ``progress`` off (job logs) a plain progress line is printed every ``log_every_seconds``.
+    Ctrl-C raises ``TrainingInterrupted``, which names the checkpoint that is kept."""
     out_dirs = [Path(d) for d in out_dirs]
     for config in configs:
         validate_run_config(config)
@@ -317,50 +357,60 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
     label = f"{reference['method']} {reference['task']} seeds {','.join(map(str, seeds))}"
     bar = tqdm(total=total_steps, initial=step_index, desc=label, disable=not progress, mininterval=5.0, unit="step")
     evaluated_at = rows[0][-1]["step"] if rows[0] else None
-    while True:
-        if (step_index % eval_every == 0 or step_index == total_steps) and evaluated_at != step_index:
+    log = ProgressLog(label, total_steps, step_index, log_every_seconds, enabled=not progress)
+    checkpointed_at = resumed_from
+    try:
+        while True:
+            if (step_index % eval_every == 0 or step_index == total_steps) and evaluated_at != step_index:
+                t0 = time.time()
+                result = evaluator.evaluate(agent.act)
+                timings["eval_seconds"] += time.time() - t0
+                timings["eval_env_steps"] += result.env_steps
+                start_value = None
+                if getattr(evaluator, "start_observations", None) is not None and hasattr(agent, "state_value"):
+                    starts = torch.from_numpy(evaluator.start_observations).expand(len(configs), -1, -1)
+                    start_value = agent.state_value(starts).mean(dim=1)
+                for run in range(len(configs)):
+                    rows[run].append({
+                        "step": step_index,
+                        **({} if start_value is None else {"diag_start_value": float(start_value[run])}),
+                        "success_rate": float(result.success_rate[run]),
+                        "episode_return": float(result.episode_return[run]),
+                        **({} if result.normalised_score is None else {"normalised_score": float(result.normalised_score[run])}),
+                        **(averager.pop(run) if averager.sums else {}),
+                    })
+                averager.reset()
+                evaluated_at = step_index
+                write_progress()
+                shown = result.success_rate if result.normalised_score is None else result.normalised_score
+                bar.set_postfix(score=" ".join(f"{s:.2f}" for s in shown))
+                log.score(shown)
+                if step_index % checkpoint_every == 0 and step_index != resumed_from:
+                    save_checkpoint()
+                    checkpointed_at = step_index
+            if step_index >= total_steps:
+                break
             t0 = time.time()
-            result = evaluator.evaluate(agent.act)
-            timings["eval_seconds"] += time.time() - t0
-            timings["eval_env_steps"] += result.env_steps
-            start_value = None
-            if getattr(evaluator, "start_observations", None) is not None and hasattr(agent, "state_value"):
-                starts = torch.from_numpy(evaluator.start_observations).expand(len(configs), -1, -1)
-                start_value = agent.state_value(starts).mean(dim=1)
-            for run in range(len(configs)):
-                rows[run].append({
-                    "step": step_index,
-                    **({} if start_value is None else {"diag_start_value": float(start_value[run])}),
-                    "success_rate": float(result.success_rate[run]),
-                    "episode_return": float(result.episode_return[run]),
-                    **({} if result.normalised_score is None else {"normalised_score": float(result.normalised_score[run])}),
-                    **(averager.pop(run) if averager.sums else {}),
-                })
-            averager.reset()
-            evaluated_at = step_index
-            write_progress()
-            shown = result.success_rate if result.normalised_score is None else result.normalised_score
-            bar.set_postfix(score=" ".join(f"{s:.2f}" for s in shown))
-            if step_index % checkpoint_every == 0 and step_index != resumed_from:
-                save_checkpoint()
-        if step_index >= total_steps:
-            break
-        t0 = time.time()
-        batch = sampler.sample()
-        if offline_sampler is not None:
-            batch.offline = offline_sampler.sample()
-        logs = agent.update(batch, step_index)
-        for key, value in logs.items():
-            if not torch.isfinite(value).all():
-                bad = [seeds[i] for i in torch.nonzero(~torch.isfinite(value)).flatten().tolist()]
-                raise TrainingDivergedError(
-                    f"step {step_index}: loss '{key}' is not finite ({value.tolist()}) for seed(s) {bad} "
-                    f"of {label}; lower the learning rate or λ, or check the dataset for extreme values"
-                )
-        averager.add(logs)
-        timings["train_seconds"] += time.time() - t0
-        step_index += 1
-        bar.update(1)
+            batch = sampler.sample()
+            if offline_sampler is not None:
+                batch.offline = offline_sampler.sample()
+            logs = agent.update(batch, step_index)
+            for key, value in logs.items():
+                if not key.startswith("diag_") and not torch.isfinite(value).all():
+                    bad = [seeds[i] for i in torch.nonzero(~torch.isfinite(value)).flatten().tolist()]
+                    raise TrainingDivergedError(
+                        f"step {step_index}: loss '{key}' is not finite ({value.tolist()}) for seed(s) {bad} "
+                        f"of {label}; lower the learning rate or λ, or check the dataset for extreme values"
+                    )
+            averager.add(logs)
+            timings["train_seconds"] += time.time() - t0
+            step_index += 1
+            bar.update(1)
+            log.maybe_print(step_index)
+    except KeyboardInterrupt:
+        bar.close()
+        evaluator.close()
+        raise TrainingInterrupted(step_index, checkpoint_path, checkpointed_at) from None
     bar.close()
     evaluator.close()
 

@@ -134,3 +134,54 @@ def test_missing_or_corrupt_dataset_gives_a_clear_cli_error(tmp_path):
     result = subprocess.run(base + ["--dataset", str(corrupt)], capture_output=True, text=True)
     assert result.returncode == 2 and "corrupt.h5" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_interrupt_ends_with_one_clear_line_and_keeps_the_checkpoint(sig, tiny_dataset, tmp_path):
+    run_dir = tmp_path / "interrupted"
+    command = [sys.executable, "-m", "ipl", "train", "--method", "ipl_awac", "--task", TASK,
+               "--dataset", str(tiny_dataset), "--seed", "1", "--out", str(run_dir), "--no-progress",
+               "--set", "network.hidden=[32,32]", "--set", "data.query_size=100", "--set", "schedule.steps=100000",
+               "--set", "schedule.eval_every=100", "--set", "schedule.checkpoint_every=100",
+               "--set", "schedule.eval_episodes=1", "--set", "eval.max_episode_steps=10"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (run_dir / "checkpoint.pt").exists():
+        time.sleep(0.05)
+    time.sleep(0.3)
+    process.send_signal(sig)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130
+    assert "Traceback" not in stderr
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "interrupted at step" in lines[0] and "checkpoint at step" in lines[0], stderr
+    assert (run_dir / "checkpoint.pt").exists() and not (run_dir / "curve.csv").exists()
+
+
+def test_job_log_gets_plain_progress_lines(tiny_dataset, tmp_path, capsys):
+    from ipl.train import train_runs
+
+    train_runs([config_for("ipl_awac", tiny_dataset)], [tmp_path / "run"], progress=False, log_every_seconds=0)
+    lines = [line for line in capsys.readouterr().out.splitlines() if "steps/s" in line]
+    assert lines and all("ETA" in line and "last success" in line for line in lines)
+    assert "step 60/60 (100.0%)" in lines[-1]
+
+
+@pytest.mark.slow
+def test_replay_of_a_run_gives_the_same_curve(tiny_dataset, tmp_path):
+    from ipl.cli import main
+
+    train(config_for("ipl_awac", tiny_dataset), tmp_path / "published", progress=False)
+    assert main(["replay", str(tmp_path / "published"), "--out", str(tmp_path / "replayed"), "--no-progress"]) == 0
+    assert (tmp_path / "replayed/curve.csv").read_bytes() == (tmp_path / "published/curve.csv").read_bytes()
+
+
+def test_replay_refuses_a_different_dataset(tiny_dataset, tmp_path, capsys):
+    from ipl.cli import main
+
+    train(config_for("bc", tiny_dataset, schedule={"steps": 20, "eval_every": 20}), tmp_path / "published", progress=False)
+    other = tmp_path / "other.h5"
+    other.write_bytes(Path(tiny_dataset).read_bytes() + b"x")
+    code = main(["replay", str(tmp_path / "published"), "--out", str(tmp_path / "r"), "--dataset", str(other)])
+    assert code == 2 and "SHA-256" in capsys.readouterr().err and not (tmp_path / "r").exists()

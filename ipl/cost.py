@@ -1,0 +1,228 @@
+"""What a target costs before it runs: projected CPU-hours, and wall-clock for ``--cores N``.
+
+    python -m ipl cost results/table6.csv                         # the configured scale (paper)
+    python -m ipl cost results/table6.csv --config scale=quick --cores 2
+
+Only the training jobs that still have an unfinished run are counted (a finished run has its
+curve.csv and meta.json). Each job is projected from, in order of preference:
+  1. a finished job of the same scale, task, method and network: its Snakemake benchmark file
+     (results/benchmarks/<scale>/train/<job>.tsv) gives CPU seconds per run-step, which includes
+     that job's own evaluation and early stop;
+  2. results/bench/bench.json (bench/run.py): the update's ms per seed-step of that method and
+     network (ensemble rate for a job of several runs, the single-run rate for one), plus its
+     evaluations at the measured env-steps/s of the task, at full episode length unless finished
+     runs of the same task and method recorded how many env steps their evaluations took;
+  3. nothing: the job is counted as unknown and said so.
+The Snakefile prints the same projection for the jobs it is about to run (``onstart``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from ipl.config import ConfigError, deep_merge
+from ipl.plan import Job, plan_jobs, scale_schedule, suite_of
+
+# Which experiments' runs a target is made of (as in workflow/rules/*.smk).
+TARGET_EXPERIMENTS = {
+    "table6": ["table6"], "table2": ["table2"], "fig5": ["table2"], "controls": ["controls"],
+    "fig6_lambda": ["fig6_lambda"], "fig6_reward_steps": ["fig6_reward_steps"],
+    "fig6_metaworld": ["fig6_lambda", "fig6_reward_steps"],
+    "fig6": ["fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps"],
+    "fig6_d4rl_lambda": ["fig6_d4rl_lambda"], "fig6_d4rl_reward_steps": ["fig6_d4rl_reward_steps"],
+    "fig3": ["fig3"], "fig4": ["fig4"], "table1": ["fig3", "fig4"], "table1_d4rl": ["fig3"],
+    "table1_robomimic": ["fig4"], "all": ["table2", "table6", "controls", "fig6_lambda", "fig6_reward_steps"],
+    "benchmark_track": ["fig3", "fig4", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps"],
+}
+
+
+@dataclass
+class JobEstimate:
+    name: str
+    runs: int
+    cpu_seconds: float | None  # None: no rate known for this job
+    source: str
+
+
+def target_experiments(config: dict, target: str) -> list[str]:
+    """results/table6.csv, results/quick/fig5.png, results/curves/table2.csv or a rule name -> experiments."""
+    path = Path(target)
+    if path.parent.name == "curves":
+        if path.stem not in config["experiments"]:
+            raise ConfigError(f"target '{target}': no experiment '{path.stem}' in the config")
+        return [path.stem]
+    if path.stem in TARGET_EXPERIMENTS:
+        return [e for e in TARGET_EXPERIMENTS[path.stem] if e in config["experiments"]]
+    raise ConfigError(f"target '{target}' is not a training artifact (known: {', '.join(sorted(TARGET_EXPERIMENTS))})")
+
+
+def _finished(run_dir: str, root: Path) -> bool:
+    return (root / run_dir / "curve.csv").is_file() and (root / run_dir / "meta.json").is_file()
+
+
+def _read_benchmark(path: Path) -> float | None:
+    """CPU seconds of a Snakemake benchmark file (its cpu_time column)."""
+    if not path.is_file():
+        return None
+    lines = path.read_text().splitlines()
+    if len(lines) < 2:
+        return None
+    row = dict(zip(lines[0].split("\t"), lines[1].split("\t")))
+    try:
+        return float(row["cpu_time"])
+    except (KeyError, ValueError):
+        return None
+
+
+def _kind(job: Job) -> tuple:
+    first = job.runs[0]
+    return first.scale, first.task, first.method, first.arch
+
+
+class CostModel:
+    """Rates measured on this machine: finished jobs' benchmark files, bench.json and run metas."""
+
+    def __init__(self, config: dict, scale: str, root: Path):
+        self.config, self.scale, self.root = config, scale, root
+        bench = root / "results" / "bench" / "bench.json"
+        self.bench = json.loads(bench.read_text()) if bench.is_file() else None
+        self.measured: dict[tuple, float] = {}  # kind -> CPU seconds per run-step
+        self.eval_fraction: dict[tuple, float] = {}  # (task, method) -> evaluated env steps / full length
+        for job in plan_jobs(config, scale):
+            if all(_finished(r.run_dir, root) for r in job.runs):
+                cpu = _read_benchmark(root / f"results/benchmarks/{scale}/train/{job.name}.tsv")
+                steps = self._schedule(job)["steps"]
+                if cpu and steps:
+                    self.measured.setdefault(_kind(job), cpu / (len(job.runs) * steps))
+                self._learn_eval_fraction(job)
+
+    def _schedule(self, job: Job) -> dict:
+        return scale_schedule(self.config, self.scale, suite_of(job.runs[0].hparams))
+
+    def _full_eval_steps(self, job: Job) -> int:
+        """Env steps of every evaluation of one run at full episode length."""
+        spec = self._schedule(job)
+        evaluations = spec["steps"] // spec["eval_every"] + 1
+        return evaluations * spec["eval_episodes"] * spec.get("max_episode_steps", 1000)
+
+    def _learn_eval_fraction(self, job: Job) -> None:
+        first = job.runs[0]
+        for run in job.runs:
+            meta = json.loads((self.root / run.run_dir / "meta.json").read_text())
+            if meta.get("eval_env_steps"):
+                # One ensemble job records the env steps of all its runs together.
+                fraction = meta["eval_env_steps"] / (self._full_eval_steps(job) * meta.get("ensemble_members", 1))
+                self.eval_fraction.setdefault((first.task, first.method), min(fraction, 1.0))
+                return
+
+    def _update_ms(self, method: str, arch: str, members: int) -> float | None:
+        rows = (self.bench or {}).get("updates", [])
+        exact = [u for u in rows if u["method"] == method and u["arch"] == arch]
+        same_arch = [u for u in rows if u["arch"] == arch]
+        # Oracle and zero-reward IQL run MR's IQL step without its reward model: MR's rate bounds them.
+        row = (exact or [u for u in same_arch if u["method"] == "mr_iql"] or same_arch or [None])[0]
+        if row is None:
+            return None
+        return row["naive_ms_per_seed_step"] if members == 1 else row["ensemble_ms_per_seed_step"]
+
+    def estimate(self, job: Job) -> JobEstimate:
+        runs = len(job.runs)
+        steps = self._schedule(job)["steps"]
+        per_run_step = self.measured.get(_kind(job))
+        if per_run_step is not None:
+            return JobEstimate(job.name, runs, per_run_step * runs * steps, "measured job of the same kind")
+        first = job.runs[0]
+        update_ms = self._update_ms(first.method, first.arch, runs)
+        evaluation = ((self.bench or {}).get("evaluation") or {}).get(first.task)
+        if update_ms is None or evaluation is None:
+            return JobEstimate(job.name, runs, None, "no measured rate")
+        fraction = self.eval_fraction.get((first.task, first.method), 1.0)
+        eval_seconds = runs * self._full_eval_steps(job) * fraction / evaluation["evaluator_env_steps_per_s"]
+        source = "bench.json" + (f", evaluation at {100 * fraction:.0f}% of full length (measured)" if fraction < 1 else "")
+        return JobEstimate(job.name, runs, runs * steps * update_ms / 1000 + eval_seconds, source)
+
+
+def wall_clock_seconds(job_seconds: list[float], cores: int) -> float:
+    """Longest-job-first on ``cores`` one-core workers (each job uses one core)."""
+    workers = [0.0] * max(1, cores)
+    for seconds in sorted(job_seconds, reverse=True):
+        workers[workers.index(min(workers))] += seconds
+    return max(workers)
+
+
+def project(config: dict, jobs: list[Job], root: Path) -> dict:
+    scale = jobs[0].runs[0].scale if jobs else config["scale"]
+    model = CostModel(config, scale, root)
+    estimates = [model.estimate(j) for j in jobs]
+    known = [e.cpu_seconds for e in estimates if e.cpu_seconds is not None]
+    return {"scale": scale, "jobs": len(jobs), "runs": sum(e.runs for e in estimates), "estimates": estimates,
+            "cpu_seconds": sum(known), "unknown_jobs": sum(e.cpu_seconds is None for e in estimates),
+            "known_seconds": known}
+
+
+def pending_jobs(config: dict, experiments: list[str], root: Path) -> list[Job]:
+    """Training jobs of these experiments with at least one unfinished run."""
+    from ipl.plan import experiment_runs
+
+    wanted = {r.run_dir for e in experiments for r in experiment_runs(config, e, config["scale"])}
+    return [j for j in plan_jobs(config, config["scale"])
+            if any(r.run_dir in wanted for r in j.runs) and not all(_finished(r.run_dir, root) for r in j.runs)]
+
+
+def hours(seconds: float) -> str:
+    return f"{int(seconds // 3600)} h {int(round(seconds % 3600 / 60)):02d} min"
+
+
+def describe(projection: dict, cores: list[int], label: str) -> str:
+    if not projection["jobs"]:
+        return f"{label}: nothing to train (every run is finished)"
+    sources = sorted({e.source for e in projection["estimates"]})
+    lines = [f"{label}: {projection['runs']} runs to train in {projection['jobs']} jobs at scale "
+             f"'{projection['scale']}': {projection['cpu_seconds'] / 3600:.1f} CPU-hours projected ({'; '.join(sources)})"]
+    for n in cores:
+        lines.append(f"  wall-clock with --cores {n}: {hours(wall_clock_seconds(projection['known_seconds'], n))}")
+    if projection["unknown_jobs"]:
+        lines.append(f"  {projection['unknown_jobs']} jobs have no measured rate and are not counted "
+                     "(run bench/run.py, or finish one job of that kind)")
+    return "\n".join(lines)
+
+
+def _parse_settings(items: list[str]) -> dict:
+    settings = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise ConfigError(f"--config '{item}': expected KEY=VALUE")
+        settings[key] = yaml.safe_load(value)
+    return settings
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="ipl cost", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("targets", nargs="+", help="e.g. results/table6.csv results/fig5.png")
+    parser.add_argument("--config", nargs="*", default=[], metavar="KEY=VALUE", help="as Snakemake's --config")
+    parser.add_argument("--configfile", default="config/config.yaml")
+    parser.add_argument("--cores", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--root", type=Path, default=Path("."))
+    args = parser.parse_args(argv)
+    try:
+        config = deep_merge(yaml.safe_load((args.root / args.configfile).read_text()), _parse_settings(args.config))
+        if config["scale"] not in config["scales"]:
+            raise ConfigError(f"config key 'scale': '{config['scale']}' is not defined (allowed: {', '.join(config['scales'])})")
+        experiments = list(dict.fromkeys(e for t in args.targets for e in target_experiments(config, t)))
+        projection = project(config, pending_jobs(config, experiments, args.root), args.root)
+    except ConfigError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(describe(projection, args.cores, " ".join(args.targets)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,75 @@
+"""The cost command: projected CPU-hours from measured rates, before a target runs."""
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from ipl.cost import CostModel, main, pending_jobs, project, target_experiments, wall_clock_seconds
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def test_wall_clock_packs_jobs_longest_first():
+    assert wall_clock_seconds([4, 3, 3, 2], 2) == 6  # {4, 2} and {3, 3}
+    assert wall_clock_seconds([10, 1, 1], 4) == 10
+    assert wall_clock_seconds([5, 5], 1) == 10
+
+
+def test_targets_map_to_their_experiments():
+    assert target_experiments(CONFIG, "results/fig5.png") == ["table2"]
+    assert target_experiments(CONFIG, "results/quick/fig6_metaworld.png") == ["fig6_lambda", "fig6_reward_steps"]
+    assert target_experiments(CONFIG, "results/curves/controls.csv") == ["controls"]
+
+
+def _bench(root: Path, ms: float, env_rate: float) -> None:
+    bench = {"updates": [{"method": "ipl_awac", "arch": "2x64", "naive_ms_per_seed_step": 2 * ms,
+                          "ensemble_ms_per_seed_step": ms}],
+             "evaluation": {"drawer-open-v3": {"evaluator_env_steps_per_s": env_rate}}}
+    (root / "results/bench").mkdir(parents=True)
+    (root / "results/bench/bench.json").write_text(json.dumps(bench))
+
+
+def test_projection_from_bench_json_is_worked_out_by_hand(tmp_path):
+    config = dict(CONFIG, scale="quick")
+    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
+                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
+    _bench(tmp_path, ms=1.0, env_rate=1000.0)
+    jobs = pending_jobs(config, ["table6"], tmp_path)
+    # quick: 12 runs (4 query sizes x 3 seeds) in one job of 15,000 steps; 11 evaluations x 10 episodes x 500 steps.
+    assert [len(j.runs) for j in jobs] == [12]
+    projection = project(config, jobs, tmp_path)
+    update = 12 * 15_000 * 1.0 / 1000
+    evaluation = 12 * 11 * 10 * 500 / 1000.0
+    assert projection["cpu_seconds"] == pytest.approx(update + evaluation)
+
+
+def test_measured_job_of_the_same_kind_is_preferred(tmp_path):
+    config = dict(CONFIG, scale="quick", group_size=6)
+    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
+                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
+    first, second = pending_jobs(config, ["table6"], tmp_path)
+    for run in first.runs:  # the first job finished, with its benchmark file
+        folder = tmp_path / run.run_dir
+        folder.mkdir(parents=True)
+        (folder / "curve.csv").write_text("step,success_rate\n")
+        (folder / "meta.json").write_text(json.dumps({"eval_env_steps": 0}))
+    bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
+    bench.parent.mkdir(parents=True)
+    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t900\t900.0\n")
+    assert pending_jobs(config, ["table6"], tmp_path) == [second]
+    estimate = CostModel(config, "quick", tmp_path).estimate(second)
+    assert estimate.cpu_seconds == pytest.approx(900.0) and estimate.source.startswith("measured")
+
+
+def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):
+    assert main(["results/table6.csv", "--config", "scale=paper", "--cores", "2", "--root", str(ROOT)]) == 0
+    out = capsys.readouterr().out
+    assert "240 runs" in out and "CPU-hours" in out and "--cores 2" in out
+
+
+def test_cost_command_names_a_bad_target(capsys):
+    assert main(["results/nothing.csv", "--root", str(ROOT)]) == 2
+    assert "nothing" in capsys.readouterr().err
