@@ -491,6 +491,62 @@ def test_figure6_columns_follow_datasets(tmp_path):
         figures.figure6(df.assign(experiment="table2"), tmp_path / "none.png")
 
 
+def assert_png(png: Path):
+    assert png.read_bytes()[:8] == PNG_SIGNATURE
+    image = matplotlib.image.imread(png)
+    assert image.ndim == 3 and image.shape[0] > 50 and image.shape[1] > 50
+    assert not png.with_suffix(".pdf").exists()  # the site's pictures are PNG only
+
+
+def test_table6_learning_curves_with_the_papers_marks(tmp_path):
+    from ipl.analysis import figures
+
+    df = table6_synthetic(tmp_path / "runs")
+    table = tables.table6(df, PAPER_CSV)
+    assert_png(figures.table6_curves(df, table, tmp_path / "table6_curves.png"))
+    # Table 2 has no paper numbers, a single seed has no band: both still draw.
+    runs = scaling_runs(tmp_path / "scaling", seeds=(1,))
+    assert_png(figures.table2_curves(runs, tables.table2(runs, PAPER_CSV), tmp_path / "table2_curves.png"))
+
+
+def test_t_band_is_the_verdicts_interval():
+    from ipl.analysis import figures
+
+    # Seeds 0.2, 0.4, 0.6 (x100): mean 40, std (ddof 0) 16.33, SE 16.33 / √2, t(2) = 4.303.
+    low, high = figures._t_band([20.0, 40.0, 60.0])
+    assert (low + high) / 2 == pytest.approx(40.0)
+    assert high - 40.0 == pytest.approx(4.3026527 * np.std([20, 40, 60]) / np.sqrt(2))
+    assert figures._t_band([30.0]) == (30.0, 30.0)
+
+
+def test_paper_versus_ours_chart_and_counts(tmp_path):
+    from ipl.analysis import figures
+
+    table = tables.table6(table6_synthetic(tmp_path / "runs"), PAPER_CSV)
+    counts = figures.verdict_counts(table["verdict"])
+    assert counts == {"agrees": 2, "inconclusive": 0, "differs": 1}  # the 45 "no runs" cells are not counted
+    assert figures.counts_text(counts) == "2 agree, 0 inconclusive, 1 differ"
+    assert_png(figures.paper_versus_ours({"Table 6": table}, tmp_path / "paper_vs_ours.png", "quick"))
+    with pytest.raises(ValueError, match="no table cell"):
+        figures.paper_versus_ours({"Table 2": tables.table2(table6_synthetic(tmp_path / "r2"), PAPER_CSV)},
+                                  tmp_path / "none.png", "quick")
+
+
+def test_partial_figure_names_what_is_missing(tmp_path):
+    from ipl.analysis import figures
+
+    base = {"task": "drawer-open-v3", "arch": "3x256", "query_size": 500, "scale": "quick"}
+    cells = [{**base, "experiment": "fig6_lambda", "method": "ipl_iql", "lam": lam} for lam in (0.5, 1.0)]
+    df = synthetic_runs(tmp_path / "runs", cells, {i: {1: [0.1, 0.3, 0.5], 2: [0.2, 0.4, 0.4]} for i in range(2)})
+    note = figures.missing_runs_note(df, {"fig6_lambda": 4, "fig6_reward_steps": 6},
+                                     {"fig6_reward_steps": "MR reward-steps sweep"})
+    # 2 λ values x 2 seeds = 4 runs: the λ sweep is complete, the reward-steps sweep absent.
+    assert note.startswith("Partial") and "MR reward-steps sweep: 0 of 6 runs" in note and "fig6_lambda" not in note
+    assert "fig6_lambda: 4 of 5 runs" in figures.missing_runs_note(df, {"fig6_lambda": 5}, {})
+    assert figures.missing_runs_note(df, {"fig6_lambda": 4}, {}) is None
+    assert_png(figures.figure6(df, tmp_path / "fig6_partial.png", False, note=note)[0])
+
+
 def test_table6_figure(tmp_path):
     from ipl.analysis import figures
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import re
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -25,7 +26,7 @@ from matplotlib.ticker import FuncFormatter  # noqa: E402
 
 from ipl.utils import atomic_path  # noqa: E402
 
-from .stats import METRIC_LABELS, METRICS, infer_metric  # noqa: E402
+from .stats import AGREE_TOLERANCE, METRIC_LABELS, METRICS, infer_metric, mean_interval  # noqa: E402
 
 PNG_DPI = 150
 PANEL_SIZE = (3.0, 2.2)  # inches, close to the official plotter's 3x2 default
@@ -59,15 +60,16 @@ def _style():
     )
 
 
-def _save(fig, out_png, out_pdf) -> tuple[Path, Path]:
-    """Save PNG and PDF via temp files in the destination folders, then ``os.replace``."""
+def _save(fig, out_png, out_pdf) -> tuple[Path, Path | None]:
+    """Save PNG and PDF via temp files in the destination folders, then ``os.replace``.
+    ``out_pdf`` None: beside the PNG; False: no PDF (a picture for the site only)."""
     out_png = Path(out_png)
-    out_pdf = Path(out_pdf) if out_pdf is not None else out_png.with_suffix(".pdf")
-    for target, fmt, extra in (
-        (out_png, "png", {"dpi": PNG_DPI}),
+    out_pdf = None if out_pdf is False else Path(out_pdf) if out_pdf is not None else out_png.with_suffix(".pdf")
+    formats = [(out_png, "png", {"dpi": PNG_DPI})]
+    if out_pdf is not None:
         # No creation date, so re-rendering the same data gives the same bytes.
-        (out_pdf, "pdf", {"metadata": {"CreationDate": None}}),
-    ):
+        formats.append((out_pdf, "pdf", {"metadata": {"CreationDate": None}}))
+    for target, fmt, extra in formats:
         with atomic_path(target) as tmp:
             fig.savefig(tmp, format=fmt, bbox_inches="tight", **extra)
     return out_png, out_pdf
@@ -164,6 +166,11 @@ def _legend_handles(hue_order: Sequence[str], palette: dict) -> list[Line2D]:
     return [Line2D([0], [0], color=palette[h], lw=2, label=h) for h in hue_order]
 
 
+def _with_note(title: str, note: str | None, width: int = 90) -> str:
+    """The title with a note under it, wrapped so that a long note does not widen the figure."""
+    return f"{title}\n" + textwrap.fill(note, width) if note else title
+
+
 def _empty_panel(ax, text: str) -> None:
     # Ticks stay: removing them would also remove them from the axes this one shares y with.
     ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.4")
@@ -179,7 +186,7 @@ def _with_plot_columns(df: pd.DataFrame, metric: str = "success_rate") -> pd.Dat
     return df
 
 
-def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf) -> tuple[Path, Path]:
+def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf, note: str | None = None) -> tuple[Path, Path]:
     """Panels: tasks (rows) x query sizes (columns), one line per method; one shared legend."""
     df = _with_plot_columns(df)
     df["hue"] = _method_hue(df)
@@ -212,7 +219,7 @@ def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf) -> tuple[Path
                     _format_axes(ax, max_step, dataset_title(task, size))
             fig.supxlabel("Gradient steps")
             fig.supylabel("Success rate (%)")
-            fig.suptitle(suptitle)
+            fig.suptitle(_with_note(suptitle, note))
             fig.tight_layout()
             fig.legend(
                 handles=_legend_handles(hue_order, palette),
@@ -231,12 +238,14 @@ def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf) -> tuple[Path
 
 
 def figure5(
-    df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None, experiment: str = "table2"
+    df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None, experiment: str = "table2",
+    note: str | None = None,
 ) -> tuple[Path, Path]:
-    """Data-scaling learning curves (paper Fig. 5): tasks x query sizes, one line per method."""
+    """Data-scaling learning curves (paper Fig. 5): tasks x query sizes, one line per method.
+    ``note`` (e.g. what a partial figure lacks) is printed under the title."""
     data, resolved_scale = _select(df_curves, experiment, scale)
     title = f"MetaWorld data scaling: success rate, mean ± 1 std over seeds (scale: {resolved_scale})"
-    return _curve_grid(data, title, out_png, out_pdf)
+    return _curve_grid(data, title, out_png, out_pdf, note)
 
 
 def controls_figure(
@@ -273,13 +282,15 @@ def _panel_metric(cell: pd.DataFrame) -> str:
         return "success_rate"
 
 
-def figure6(df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None) -> tuple[Path, Path]:
+def figure6(df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None,
+            note: str | None = None) -> tuple[Path, Path]:
     """Ablations (paper Fig. 6): top row IPL's λ, bottom row MR's reward steps.
 
     One column per (task, query size) dataset present in any of the four ablation experiments
     (MetaWorld's first, then D4RL's, each in order of appearance), so the same function draws the
     MetaWorld-only figure and the paper's full one. A MetaWorld column shows the success rate, a
     D4RL column the normalised score. A row with no runs for a dataset shows an empty panel.
+    ``note`` (e.g. what a partial figure lacks) is printed under the title.
     """
     parts = []
     for param, _label, experiments in FIGURE6_ROWS:
@@ -360,7 +371,7 @@ def figure6(df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = 
                         frameon=False,
                     )
             fig.supxlabel("Gradient steps")
-            fig.suptitle(f"Ablations: mean ± 1 std over seeds (scale: {resolved_scale})")
+            fig.suptitle(_with_note(f"Ablations: mean ± 1 std over seeds (scale: {resolved_scale})", note))
             fig.tight_layout()
             return _save(fig, out_png, out_pdf)
         finally:
@@ -484,3 +495,201 @@ def table6_figure(table: pd.DataFrame, out_png, out_pdf=None) -> tuple[Path, Pat
             return _save(fig, out_png, out_pdf)
         finally:
             plt.close(fig)
+
+
+# --------------------------------------------------------------------------------------------
+# Pictures of the site: learning curves per table, the paper-versus-ours chart, partial figures
+
+
+def _save_png(fig, out_png) -> Path:
+    out_png = Path(out_png)
+    with atomic_path(out_png) as tmp:
+        fig.savefig(tmp, format="png", dpi=PNG_DPI, bbox_inches="tight")
+    return out_png
+
+
+def _t_band(values) -> tuple[float, float]:
+    """95% t-interval of the seed mean (the verdict's interval); a point for fewer than 2 seeds."""
+    values = np.asarray(values, dtype=float)
+    mean = float(values.mean())
+    if values.size < 2:
+        return mean, mean
+    return mean_interval(mean, float(values.std()), values.size)
+
+
+def _size_label(size) -> str:
+    return "no queries" if pd.isna(size) else f"{int(size):,} queries"
+
+
+def _paper_marks(ax, paper: pd.DataFrame, x: float, palette: dict) -> None:
+    """The paper's mean ± std (5 seeds) per query size: a dotted line and a diamond at the right edge."""
+    for row in paper.itertuples():
+        colour = palette.get(_size_label(row.query_size))
+        if colour is None or pd.isna(row.paper_mean):
+            continue
+        ax.axhline(row.paper_mean, color=colour, linestyle=":", linewidth=1.0)
+        yerr = 0 if pd.isna(row.paper_std) else row.paper_std
+        ax.errorbar([x], [row.paper_mean], yerr=[yerr], fmt="D", color=colour, markersize=4, capsize=2, lw=1)
+
+
+def _column_label(method: str, arch: str) -> str:
+    return f"{METHOD_LABELS.get(method, method)} {arch}"
+
+
+def learning_curve_grid(df_curves: pd.DataFrame, out_png, *, experiment: str, title: str,
+                        paper: pd.DataFrame | None = None, scale: str | None = None,
+                        note: str | None = None) -> Path:
+    """Learning curves of one table: tasks (rows) x method and network (columns), the number of
+    preference queries as hue; the line is the mean over seeds, the band its 95% t-interval (the
+    interval the verdict uses). ``paper`` (the table's rows with ``paper_mean`` / ``paper_std``) is
+    marked per query size: a dotted line and a diamond with ± std at the right edge."""
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    df = _with_plot_columns(data)
+    df["hue"] = df["query_size"].map(_size_label)
+    sizes = sorted(df["query_size"].dropna().unique())
+    hue_order = [_size_label(q) for q in sizes] + (["no queries"] if df["query_size"].isna().any() else [])
+    palette = dict(zip(hue_order, sns.color_palette("viridis", n_colors=max(len(hue_order), 1))))
+    tasks = list(dict.fromkeys(sorted(df["task"].unique())))
+    columns = sorted(dict.fromkeys(zip(df["method"], df["arch"])), key=lambda c: (_method_key(c[0]), c[1]))
+    max_step = float(df["step"].max())
+    has_paper = paper is not None and paper["paper_mean"].notna().any()
+    with _style():
+        fig, axes = plt.subplots(len(tasks), len(columns), squeeze=False, sharex=True, sharey=True,
+                                 figsize=(PANEL_SIZE[0] * len(columns) + 0.6, PANEL_SIZE[1] * len(tasks) + 0.6))
+        try:
+            for row, task in enumerate(tasks):
+                for col, (method, arch) in enumerate(columns):
+                    ax = axes[row, col]
+                    cell = df[(df["task"] == task) & (df["method"] == method) & (df["arch"] == arch)]
+                    if cell.empty:
+                        _empty_panel(ax, "no runs")
+                    else:
+                        sns.lineplot(data=cell, x="step", y="value_pct", hue="hue", palette=palette,
+                                     hue_order=[h for h in hue_order if h in set(cell["hue"])],
+                                     estimator="mean", errorbar=_t_band, err_kws={"alpha": 0.12}, ax=ax, legend=False,
+                                     marker="o" if cell["step"].nunique() == 1 else None)
+                    if has_paper:
+                        mine = paper[(paper["task"] == task) & (paper["method"] == method) & (paper["arch"] == arch)]
+                        _paper_marks(ax, mine, max_step * 1.04, palette)
+                    _format_axes(ax, max_step, _column_label(method, arch) if row == 0 else None)
+                axes[row, 0].set_ylabel(short_task(task))
+            fig.supxlabel("Gradient steps")
+            fig.supylabel("Success rate (%)")
+            fig.suptitle(_with_note(f"{title} (scale: {resolved_scale})", note))
+            fig.tight_layout()
+            handles = _legend_handles(hue_order, palette)
+            handles.append(Line2D([0], [0], color="0.3", lw=6, alpha=0.3, label="ours: mean over seeds, 95% CI"))
+            if has_paper:
+                handles.append(Line2D([0], [0], color="0.3", marker="D", linestyle=":", markersize=4,
+                                      label="paper: mean ± std over 5 seeds"))
+            fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                       ncol=min(len(handles), 4), frameon=False)
+            return _save_png(fig, out_png)
+        finally:
+            plt.close(fig)
+
+
+def table6_curves(df_curves: pd.DataFrame, table: pd.DataFrame | None, out_png, scale: str | None = None) -> Path:
+    """Table 6's learning curves with the paper's numbers (``table``: results/<scale>/table6.csv)."""
+    return learning_curve_grid(df_curves, out_png, experiment="table6", paper=table, scale=scale,
+                               title="Table 6, parameter efficiency: success rate over training")
+
+
+def table2_curves(df_curves: pd.DataFrame, table: pd.DataFrame | None, out_png, scale: str | None = None) -> Path:
+    """Table 2's learning curves (the paper's Table 2 numbers are not available: no marks then)."""
+    return learning_curve_grid(df_curves, out_png, experiment="table2", paper=table, scale=scale,
+                               title="Table 2, data scaling: success rate over training")
+
+
+def controls_curves(df_curves: pd.DataFrame, out_png, scale: str | None = None) -> Path:
+    return learning_curve_grid(df_curves, out_png, experiment="controls", scale=scale,
+                               title="Controls (oracle and zero-reward IQL): success rate over training")
+
+
+VERDICT_COLOURS = {"agrees": "#1b7f3b", "inconclusive": "#9a6700", "differs": "#b3261e"}
+_TABLE_MARKERS = ("o", "s", "^", "v")
+
+
+def verdict_counts(verdicts) -> dict[str, int]:
+    """Counts of the three comparable verdicts, in a fixed order (cells without a paper value or
+    without runs are not counted)."""
+    counted = pd.Series(list(verdicts), dtype=object).value_counts()
+    return {v: int(counted.get(v, 0)) for v in VERDICT_COLOURS}
+
+
+def counts_text(counts: dict[str, int]) -> str:
+    """{"agrees": 9, ...} -> "9 agree, 20 inconclusive, 19 differ"."""
+    words = {"agrees": "agree", "inconclusive": "inconclusive", "differs": "differ"}
+    return ", ".join(f"{n} {words[v]}" for v, n in counts.items())
+
+
+def _compared_cells(table: pd.DataFrame) -> pd.DataFrame:
+    """Rows with both a paper value and ours; ``ours`` is the mean the verdict compared."""
+    ours_column = table["verdict_on"].iloc[0] if "verdict_on" in table and len(table) else "paper_stat_mean"
+    cells = table[table["verdict"].isin(list(VERDICT_COLOURS))].copy()
+    cells["ours"] = cells[ours_column].astype(float)
+    return cells
+
+
+def paper_versus_ours(tables: dict[str, pd.DataFrame], out_png, scale: str) -> Path:
+    """One point per table cell: the paper's mean (x) against ours (y), each with its 95% interval
+    (``paper_ci_*``, ``ours_ci_*`` of the table, clipped to the axes), the identity line with the
+    verdict's ± tolerance band, coloured by verdict. ``tables`` maps a title ("Table 6") to its table."""
+    cells = {name: _compared_cells(t) for name, t in tables.items()}
+    cells = {name: c for name, c in cells.items() if not c.empty}
+    if not cells:
+        raise ValueError("no table cell has both a paper value and runs")
+    every = pd.concat(cells.values(), ignore_index=True)
+    counts = verdict_counts(every["verdict"])
+    low, high = -5.0, 105.0
+    with _style():
+        fig, ax = plt.subplots(figsize=(6.2, 6.0))
+        try:
+            ax.plot([low, high], [low, high], color="0.3", linewidth=1, label="ours = paper")
+            ax.fill_between([low, high], [low - AGREE_TOLERANCE, high - AGREE_TOLERANCE],
+                            [low + AGREE_TOLERANCE, high + AGREE_TOLERANCE], color="0.5", alpha=0.12,
+                            linewidth=0, label=f"within ±{AGREE_TOLERANCE:g} points")
+            for marker, (name, table) in zip(_TABLE_MARKERS, cells.items()):
+                for verdict, colour in VERDICT_COLOURS.items():
+                    part = table[table["verdict"] == verdict]
+                    if part.empty:
+                        continue
+                    x, y = part["paper_mean"].to_numpy(float), part["ours"].to_numpy(float)
+                    xerr = _clipped_errors(x, part["paper_ci_low"], part["paper_ci_high"], low, high)
+                    yerr = _clipped_errors(y, part["ours_ci_low"], part["ours_ci_high"], low, high)
+                    label = f"{verdict} ({counts[verdict]})" + (f", {name}" if len(cells) > 1 else "")
+                    ax.errorbar(x, y, xerr=xerr, yerr=yerr, fmt=marker, color=colour, ecolor=colour,
+                                elinewidth=0.8, alpha=0.85, capsize=0, markersize=5, label=label)
+            ax.set_xlim(low, high)
+            ax.set_ylim(low, high)
+            ax.set_aspect("equal")
+            ax.set_xlabel("Paper: mean over 5 seeds, 95% interval (%)")
+            ax.set_ylabel("Ours: the paper's statistic over our seeds, 95% interval (%)")
+            ax.set_title(f"Paper versus ours, {' + '.join(cells)} (scale: {scale})\n{counts_text(counts)}")
+            ax.legend(loc="upper left", frameon=True, fontsize="small")
+            fig.tight_layout()
+            return _save_png(fig, out_png)
+        finally:
+            plt.close(fig)
+
+
+def _clipped_errors(centre, ci_low, ci_high, low: float, high: float) -> np.ndarray:
+    """Error-bar lengths below and above ``centre`` for an interval clipped to [low, high]."""
+    lower = np.clip(ci_low.to_numpy(float), low, high)
+    upper = np.clip(ci_high.to_numpy(float), low, high)
+    return np.vstack([np.maximum(centre - lower, 0), np.maximum(upper - centre, 0)])
+
+
+def missing_runs_note(df_curves: pd.DataFrame, planned: dict[str, int], labels: dict[str, str]) -> str | None:
+    """What a figure drawn from the runs that exist lacks: per experiment, the runs found of those
+    planned (``planned``: experiment -> number of runs); None when nothing is missing."""
+    missing = []
+    for experiment, n_planned in planned.items():
+        rows = df_curves[df_curves["experiment"] == experiment] if "experiment" in df_curves else df_curves.iloc[:0]
+        found = len(rows.drop_duplicates(subset=[c for c in RUN_KEYS if c in rows.columns])) if len(rows) else 0
+        if found < n_planned:
+            missing.append(f"{labels.get(experiment, experiment)}: {found} of {n_planned} runs")
+    return f"Partial: drawn from the runs that exist; missing {'; '.join(missing)}" if missing else None
+
+
+RUN_KEYS = ("experiment", "task", "method", "arch", "query_size", "seed", "lam", "reward_steps")

@@ -1,6 +1,8 @@
 # Figures from the long-format curves (seaborn, mean ± 1 std over seeds).
 # Figures 3, 4 and the full Figure 6 need the D4RL / RoboMimic files (config `benchmark:`), which the
 # DAG fetches into the resources folder first; Figure 6's MetaWorld panels alone need none of them.
+import hashlib
+from pathlib import Path
 
 
 rule fig3:
@@ -65,3 +67,73 @@ rule fig6_metaworld:
         f"results/logs/{SCALE}/figures/fig6_metaworld.log",
     script:
         "../scripts/make_figure.py"
+
+
+# ------------------------------------------------------------------------------------------------
+# Pictures for the site, drawn from whatever results exist at this scale:
+#   snakemake --cores 2 pictures --config scale=quick       (or one: results/quick/table6_curves.png)
+# Like the site, a picture declares no result as an input: a declared curve file drags its training
+# jobs into the DAG, which rerun when their code or params changed. The files are read and their
+# contents fingerprinted, so a picture is redrawn when its data change, and drawing never trains.
+# Each picture: the files it is drawn from (those that exist are used; it needs at least one).
+PICTURE_SOURCES = {
+    "table6_curves": ["curves/table6.csv", "table6.csv"],
+    "table2_curves": ["curves/table2.csv", "table2.csv"],
+    "controls_curves": ["curves/controls.csv"],
+    "paper_vs_ours": ["table6.csv", "table2.csv", "table1.csv", "table1_d4rl.csv", "table1_robomimic.csv"],
+    "fig5_available": ["curves/table2.csv"],
+    "fig6_metaworld_available": ["curves/fig6_lambda.csv", "curves/fig6_reward_steps.csv"],
+    "fig6_available": [f"curves/{e}.csv" for e in
+                       ("fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps")],
+}
+# The first source must exist (a table's curves; for the chart, Table 6), except for the figures,
+# which are drawn from any of theirs.
+PICTURE_NEEDS_FIRST = ("table6_curves", "table2_curves", "controls_curves")
+
+
+def picture_sources(picture):
+    return [f"{OUT}/{name}" for name in PICTURE_SOURCES[picture] if os.path.exists(f"{OUT}/{name}")]
+
+
+def picture_possible(picture):
+    sources = picture_sources(picture)
+    if picture in PICTURE_NEEDS_FIRST:
+        return f"{OUT}/{PICTURE_SOURCES[picture][0]}" in sources
+    return bool(sources)
+
+
+def fingerprint(paths):
+    """Content hash of files read but not declared, so a rule still reruns when they change."""
+    digest = hashlib.sha256()
+    for path in sorted(paths):
+        digest.update(path.encode() + b"\0" + Path(path).read_bytes())
+    return digest.hexdigest()
+
+
+def planned_runs(picture):
+    """Experiment -> number of runs the config plans at this scale (a partial figure names the gap)."""
+    experiments = [Path(s).stem for s in PICTURE_SOURCES[picture] if s.startswith("curves/")]
+    return json.dumps({e: len(experiment_records(config, e, SCALE)) for e in experiments})
+
+
+rule picture:
+    output:
+        f"{OUT}/{{picture}}.png",
+    wildcard_constraints:
+        picture="|".join(PICTURE_SOURCES),
+    params:
+        sources=lambda wc: picture_sources(wc.picture),
+        contents=lambda wc: fingerprint(picture_sources(wc.picture)),
+        planned=lambda wc: planned_runs(wc.picture),
+        scale=SCALE,
+        folder=OUT,
+    log:
+        f"results/logs/{SCALE}/figures/{{picture}}.log",
+    localrule: True
+    script:
+        "../scripts/make_picture.py"
+
+
+rule pictures:
+    input:
+        lambda wc: [f"{OUT}/{p}.png" for p in PICTURE_SOURCES if picture_possible(p)],

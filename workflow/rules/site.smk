@@ -30,14 +30,6 @@ def _site_results():
     return [p for p in result_files(config) if p not in ALWAYS and os.path.exists(p)]
 
 
-def _fingerprint(paths):
-    """Content hash of the files read but not declared, so the site still rebuilds when they change."""
-    digest = hashlib.sha256()
-    for path in sorted(paths):
-        digest.update(path.encode() + b"\0" + Path(path).read_bytes())
-    return digest.hexdigest()
-
-
 rule site_pages:
     input:
         results=ALWAYS,
@@ -54,7 +46,7 @@ rule site_pages:
         docs=directory("site"),
     params:
         templates=SITE_TEMPLATES,
-        results=lambda wc: _fingerprint(_site_results()),
+        results=lambda wc: fingerprint(_site_results()),  # figures.smk
         external=lambda wc: hashlib.sha256(_external_state().encode()).hexdigest(),
     log:
         "results/logs/site/pages.log",
