@@ -58,7 +58,11 @@ class EnsembleMLP(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         for layer in self.layers[:-1]:
             x = torch.relu(layer(x))
-        return self.layers[-1](x)
+        # The output layer always runs in fp32, also inside a bf16 ``compute_precision``: Q, V, r_θ and
+        # the action mean leave the network at full precision, so differences of them (the implied
+        # reward Q(s,a) − γV(s′)) are not taken between bf16 numbers.
+        with torch.autocast("cpu", enabled=False):
+            return self.layers[-1](x.float())
 
 
 def _flatten_members(x: torch.Tensor) -> tuple[torch.Tensor, tuple[int, ...]]:
@@ -154,6 +158,18 @@ class GaussianActor(nn.Module):
         mean = self.mean(obs)
         std = self.std().reshape(mean.shape[0], *([1] * (mean.dim() - 2)), mean.shape[-1])
         return mean + std * noise
+
+
+PRECISIONS = ("fp32", "bf16")
+
+
+def compute_precision(precision: str):
+    """The context a network computes in. ``bf16``: the hidden layers' matmuls (and their ReLUs) run
+    in bfloat16 on the CPU's bf16 units (AMX), through ``torch.autocast``; the weights, their
+    gradients, the optimiser state and every network output stay fp32 (see ``EnsembleMLP``)."""
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision '{precision}' is not one of {', '.join(PRECISIONS)}")
+    return torch.autocast("cpu", dtype=torch.bfloat16, enabled=precision == "bf16")
 
 
 def member_generators(seeds: Sequence[int], stream: int) -> list[torch.Generator]:

@@ -39,6 +39,7 @@ from ipl.data.offline import TransitionSampler, Transitions
 from ipl.data.windows import PreferenceSegments, PreferenceWindowSampler, segments_from_pool
 from ipl.envs.locomotion import ENV_IDS as ENV_NAMES, LocomotionEvaluator
 from ipl.evaluation import MetaWorldEvaluator
+from ipl.networks import compute_precision
 from ipl.utils import (
     atomic_path, atomic_write_text, file_sha256, git_revision, machine_info, package_versions, peak_rss_mb,
 )
@@ -298,6 +299,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
     total_steps, eval_every = schedule["steps"], schedule["eval_every"]
     checkpoint_every = schedule["checkpoint_every"]
     torch.set_num_threads(int(reference.get("threads", 1)))
+    precision = reference["network"].get("precision", "fp32")
 
     started = time.time()
     data = load_training_data(configs)
@@ -363,7 +365,8 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
         while True:
             if (step_index % eval_every == 0 or step_index == total_steps) and evaluated_at != step_index:
                 t0 = time.time()
-                result = evaluator.evaluate(agent.act)
+                with compute_precision(precision):
+                    result = evaluator.evaluate(agent.act)
                 timings["eval_seconds"] += time.time() - t0
                 timings["eval_env_steps"] += result.env_steps
                 start_value = None
@@ -394,7 +397,8 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
             batch = sampler.sample()
             if offline_sampler is not None:
                 batch.offline = offline_sampler.sample()
-            logs = agent.update(batch, step_index)
+            with compute_precision(precision):
+                logs = agent.update(batch, step_index)
             for key, value in logs.items():
                 if not key.startswith("diag_") and not torch.isfinite(value).all():
                     bad = [seeds[i] for i in torch.nonzero(~torch.isfinite(value)).flatten().tolist()]
@@ -424,7 +428,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
             "query_size": config["data"]["query_size"], "variant": config["variant"],
             "steps": total_steps, "ensemble_members": len(configs), "ensemble_index": run,
             "suite": config["suite"], "dataset": config["dataset"], **data.provenance,
-            "eval_stop_on_success": config["eval"]["stop_on_success"],
+            "eval_stop_on_success": config["eval"]["stop_on_success"], "precision": precision,
             "resumed_from_step": resumed_from,
             "wall_clock_seconds_this_session": round(finished - started, 3),
             **{k: round(v, 3) if isinstance(v, float) else v for k, v in timings.items()},

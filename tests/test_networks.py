@@ -1,3 +1,4 @@
+import pytest
 import torch
 
 from ipl.networks import Critic, EnsembleMLP, GaussianActor, member_generators, polyak_update
@@ -46,3 +47,45 @@ def test_polyak_update():
     before = a.weight.detach().clone()
     polyak_update(a, b, 0.25)
     assert torch.allclose(a.weight, 0.75 * before + 0.25 * b.weight)
+
+
+@pytest.mark.parametrize("hidden", [[256, 256, 256], [64, 64]], ids=["3x256", "2x64"])
+def test_bf16_error_of_implied_reward_and_preference_logits_is_bounded(hidden):
+    """bf16 hidden layers against fp32 on Q-values of realistic size (~35-70): the implied reward
+    r = Q(s,a) − γV(s′) stays within 0.15 (about 0.3% of |Q|; the outputs are fp32, so no difference
+    is taken between bf16 numbers) and a 15-step preference logit within 0.5."""
+    from ipl import losses
+    from ipl.networks import ValueNet, compute_precision, member_generators
+
+    critic = Critic(1, 39, 4, hidden, 2)
+    critic.reset_parameters(member_generators([1], 2))
+    value = ValueNet(1, 39, hidden)
+    value.reset_parameters(member_generators([1], 3))
+    with torch.no_grad():  # Q and V of the size of MetaWorld returns: around 50
+        for net in (critic.net, value.net):
+            net.layers[-1].bias.fill_(50.0)
+            net.layers[-1].weight.mul_(20.0)
+    g = torch.Generator().manual_seed(0)
+    obs = torch.rand(1, 2, 16, 16, 39, generator=g) * 2 - 1
+    actions = torch.rand(1, 2, 16, 16, 4, generator=g) * 2 - 1
+    s, a, s_next = obs[..., :-1, :].reshape(1, -1, 39), actions[..., :-1, :].reshape(1, -1, 4), obs[..., 1:, :].reshape(1, -1, 39)
+    results = {}
+    for precision in ("fp32", "bf16"):
+        with torch.no_grad(), compute_precision(precision):
+            q = critic(s, a)
+            reward = losses.implied_reward(q, value(s_next)[:, None], 0.99)
+            per_segment = reward.reshape(1, 2, 2, 16, 15)
+            results[precision] = (q, reward, losses.preference_logits(per_segment[:, :, 0], per_segment[:, :, 1]))
+    q32, r32, logits32 = results["fp32"]
+    q16, r16, logits16 = results["bf16"]
+    assert q16.dtype == torch.float32 and 30 < q32.mean() < 70
+    assert (r16 - r32).abs().max() < 0.15
+    assert (logits16 - logits32).abs().max() < 0.5
+    assert (r16 - r32).abs().max() > 0  # bf16 really ran
+
+
+def test_compute_precision_names_what_is_allowed():
+    from ipl.networks import compute_precision
+
+    with pytest.raises(ValueError, match="fp32, bf16"):
+        compute_precision("fp16")

@@ -56,18 +56,21 @@ def test_short_run_writes_a_complete_finite_curve(method, tiny_dataset, tmp_path
 
 
 @pytest.mark.slow
-def test_same_seed_same_curve_other_seed_other_curve(tiny_dataset, tmp_path):
-    a = train(config_for("ipl_iql", tiny_dataset), tmp_path / "a", progress=False).read_bytes()
-    b = train(config_for("ipl_iql", tiny_dataset), tmp_path / "b", progress=False).read_bytes()
-    c = train(config_for("ipl_iql", tiny_dataset, seed=2), tmp_path / "c", progress=False).read_bytes()
+@pytest.mark.parametrize("precision", ["fp32", "bf16"])
+def test_same_seed_same_curve_other_seed_other_curve(precision, tiny_dataset, tmp_path):
+    network = {"network": {"hidden": [32, 32], "precision": precision}}
+    a = train(config_for("ipl_iql", tiny_dataset, **network), tmp_path / "a", progress=False).read_bytes()
+    b = train(config_for("ipl_iql", tiny_dataset, **network), tmp_path / "b", progress=False).read_bytes()
+    c = train(config_for("ipl_iql", tiny_dataset, seed=2, **network), tmp_path / "c", progress=False).read_bytes()
     assert a == b
     assert a != c
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method", ["ipl_iql", "mr_iql"])
-def test_resume_after_kill_gives_the_uninterrupted_curve(method, tiny_dataset, tmp_path):
-    steps = {"schedule": {"steps": 1200, "eval_every": 100, "checkpoint_every": 100}}
+@pytest.mark.parametrize("method, precision", [("ipl_iql", "fp32"), ("mr_iql", "fp32"), ("ipl_iql", "bf16")])
+def test_resume_after_kill_gives_the_uninterrupted_curve(method, precision, tiny_dataset, tmp_path):
+    steps = {"schedule": {"steps": 1200, "eval_every": 100, "checkpoint_every": 100},
+             "network": {"hidden": [32, 32], "precision": precision}}
     reference = train(config_for(method, tiny_dataset, **steps), tmp_path / "reference", progress=False)
 
     run_dir = tmp_path / "killed"
@@ -75,7 +78,8 @@ def test_resume_after_kill_gives_the_uninterrupted_curve(method, tiny_dataset, t
                "--seed", "1", "--out", str(run_dir), "--no-progress",
                "--set", "network.hidden=[32,32]", "--set", "data.query_size=100", "--set", "schedule.steps=1200",
                "--set", "schedule.eval_every=100", "--set", "schedule.checkpoint_every=100",
-               "--set", "schedule.eval_episodes=2", "--set", "eval.max_episode_steps=30"]
+               "--set", "schedule.eval_episodes=2", "--set", "eval.max_episode_steps=30",
+               "--set", f"network.precision={precision}"]
     if method == "mr_iql":
         command += ["--set", "algo.reward_steps=30"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -5,7 +5,7 @@ suite: d4rl
 title: "D4RL locomotion with human preferences (paper Table 4)"
 source: "IPL appendix, Table 4 and Appendix B"
 common:
-  network: {hidden: [256, 256], n_critics: 2, log_std_min: -5.0, log_std_max: 2.0}
+  network: {hidden: [256, 256], n_critics: 2, log_std_min: -5.0, log_std_max: 2.0, precision: fp32}
   optim: {lr: 3.0e-4}
   algo: {discount: 0.99, polyak: 0.005, beta: 3.0, expectile: 0.7, max_weight: 100.0,
          offline_weight: 0.5, target_clipping: true}

@@ -12,6 +12,7 @@ common:
     n_critics: 2                # twin critics, min for targets (official code)
     log_std_min: -5.0
     log_std_max: 2.0
+    precision: fp32             # fp32 (the paper) | bf16: hidden-layer matmuls on the CPU's bf16 units
   optim:
     lr: 3.0e-4                  # Adam, Table 5
   algo:
