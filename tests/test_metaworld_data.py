@@ -272,3 +272,16 @@ def test_truncated_or_missing_file_raises_naming_file(tiny_metaworld_path, tmp_p
     assert str(truncated) in str(caught.value) and "make-data" in str(caught.value)
     with pytest.raises(DatasetError, match="does not exist"):
         load_metaworld_dataset(tmp_path / "absent.h5")
+
+
+def test_corrupt_workflow_dataset_says_delete_and_rerun_snakemake(tiny_metaworld_path, tmp_path):
+    """A file the workflow made is fixed by deleting it and asking Snakemake for it again (which
+    knows the data profile's options); a placeholder command would write a full-size file there."""
+    broken = tmp_path / "results" / "data" / "tiny" / "button-press-v3-seed0.h5"
+    broken.parent.mkdir(parents=True)
+    content = tiny_metaworld_path.read_bytes()
+    broken.write_bytes(content[: len(content) // 2])
+    with pytest.raises(DatasetError) as caught:
+        load_metaworld_dataset(broken)
+    message = str(caught.value)
+    assert f"rm {broken} && snakemake --cores 1 {broken}" in message and "<task>" not in message

@@ -508,11 +508,18 @@ class _Checker:
     def error(self, field_name: str | None, problem: str) -> DatasetError:
         """field_name None: the problem is with the file as a whole."""
         subject = "the file" if field_name is None else f"field '{field_name}'"
-        return DatasetError(
-            f"{self.path}: {subject} {problem}. Regenerate the file with "
-            f"`python -m ipl make-data --task {self.task} --seed {self.seed} --out {self.path}`.",
-            path=self.path, field=field_name,
-        )
+        return DatasetError(f"{self.path}: {subject} {problem}. {self.fix()}", path=self.path, field=field_name)
+
+    def fix(self) -> str:
+        """What regenerates the file: the workflow knows each data profile's options from the path
+        (results/data/<profile>/<task>-seed<k>.h5, rule make_dataset), so deleting and asking for
+        it again is the fix; a file elsewhere needs make-data with the options it was made with."""
+        if self.path.parent.parent.name == "data" and self.path.parent.parent.parent.name == "results":
+            return f"Delete it and let the workflow make it again: `rm {self.path} && snakemake --cores 1 {self.path}`."
+        task = self.task if self.task != "<task>" else "TASK"
+        seed = self.seed if self.seed != "<seed>" else "SEED"
+        return (f"Delete it and make it again with `python -m ipl make-data --task {task} --seed {seed} "
+                f"--out {self.path}` plus the --episodes-per-block, --episode-length and --pool-size it was made with.")
 
     def require_none(self, offending: np.ndarray, field_name: str, problem: str) -> None:
         """Fail if `offending` (indices) is non-empty; `problem` gets the first index."""

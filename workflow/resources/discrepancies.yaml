@@ -179,3 +179,43 @@ discrepancies:
     follows: official
     suite: "as the official code (data.normalize_rewards: true for oracle_iql in ipl/configs/d4rl.yaml)"
     pages: [fig3]
+  - id: metaworld-version
+    topic: MetaWorld version and simulator
+    paper: "MetaWorld v2 tasks (e.g. drawer-open-v2) on mujoco-py"
+    official: "MetaWorld v2 environments (`ALL_V2_ENVIRONMENTS`) on mujoco-py"
+    ref: "§4.1, §5.4"
+    follows: neither
+    suite: >-
+      MetaWorld v3 (metaworld 3.1.1) on MuJoCo 3.3: the v2 environments and mujoco-py no longer install.
+      The v3 tasks have the same names with -v3, but their reward functions, reset spaces and physics
+      may differ, so the regenerated datasets and the evaluation are of v3, not of the paper's v2
+  - id: eval-configurations
+    topic: Evaluation episodes' object and goal positions
+    paper: "not stated (20 episodes every 2,500 steps)"
+    official: "the eval env keeps resetting from its seed(0) stream, so every evaluation round draws new configurations"
+    ref: "§4.4"
+    follows: neither
+    suite: >-
+      the same 20 configurations (a seeded stream disjoint from the data's) at every evaluation, so a
+      curve compares the policy, not the draw, and a resumed run evaluates as an uninterrupted one
+  - id: beta-official-value
+    topic: β of the official variant
+    paper: "Table 5: β = 4.0"
+    official: "the yamls set the temperature 1/β = 0.3333, i.e. β = 3.0003"
+    ref: "§1.7, §5.4"
+    follows: neither
+    suite: "the official variant uses β = 3.0 exactly (the rounding of 0.3333 is taken as a third)"
+  - id: pair-sampling
+    topic: How preference pairs are drawn for a batch
+    paper: "not stated"
+    official: "PairwiseComparisonDataset walks a random permutation per epoch (each pair once per epoch)"
+    ref: "§9"
+    follows: neither
+    suite: "16 pairs drawn i.i.d. (with replacement across batches) from the run's query set at every step"
+  - id: reward-steps-count
+    topic: Number of reward-model updates of MR
+    paper: "not stated"
+    official: "trained while step < 20,000 with a step counter that starts at 1: 19,999 updates"
+    ref: "§3.1, §9"
+    follows: neither
+    suite: "trained while step < 20,000 from step 0: 20,000 updates"
