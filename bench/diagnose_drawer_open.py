@@ -43,6 +43,9 @@ HYPOTHESES = {
     "oracle_no_cosine": ("oracle_iql", "oracle IQL without the actor's cosine learning-rate schedule",
                          {"algo": {"actor_cosine": False}}),
     "oracle_beta1": ("oracle_iql", "oracle IQL with β 1", {"algo": {"beta": 1.0}}),
+    # The paper's full 200k steps (the actor's cosine schedule anneals over them, as in the paper).
+    "oracle_200k": ("oracle_iql", "oracle IQL, paper settings, trained for the paper's 200,000 steps",
+                    {"schedule": {"steps": 200_000}}),
 }
 SUMMARY_COLUMNS = ["success_rate", "diag_advantage_mean", "diag_advantage_std", "diag_weight_at_clip",
                    "diag_weight_below_0.01", "diag_log_prob_data", "diag_log_std", "diag_q", "diag_v",
