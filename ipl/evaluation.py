@@ -7,6 +7,9 @@ stream (``ipl.envs.metaworld.eval_configurations``), which is disjoint from the 
 generated the dataset; the same configurations are used at every evaluation, so curves compare the
 policy, not the draw, and a resumed run evaluates exactly as an uninterrupted one.
 
+``fast_env`` (default) steps the bit-identical fast path of ``ipl.envs.fast_metaworld`` where it is
+proven, stock MetaWorld elsewhere; ``self.fast_env`` says whether it is in use.
+
 ``stop_on_success`` ends an episode at its first success. That cannot change the success metric
 (the per-episode max is already 1), but it does change the episode return, so it is recorded.
 """
@@ -18,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
+from ipl.envs.fast_metaworld import is_accelerated
 from ipl.envs.metaworld import eval_configurations, make_env, set_configuration
 
 
@@ -71,13 +75,14 @@ class MetaWorldEvaluator(PooledEvaluator):
     """Evaluates K runs on the same ``episodes`` configurations (each MetaWorld env holds ~30 MB)."""
 
     def __init__(self, task: str, seed: int, episodes: int, runs: int, max_episode_steps: int = 500,
-                 stop_on_success: bool = False, max_envs: int | None = None):
+                 stop_on_success: bool = False, max_envs: int | None = None, fast_env: bool = True):
         self.task = task
         self.max_episode_steps = max_episode_steps
         self.stop_on_success = stop_on_success
         self.configurations = eval_configurations(task, seed, episodes)
         self.start_observations = None  # (episodes, obs_dim) first observation of each episode, once evaluated
-        self._make_pool(runs, episodes, max_envs, lambda: make_env(task))
+        self._make_pool(runs, episodes, max_envs, lambda: make_env(task, fast=fast_env))
+        self.fast_env = all(is_accelerated(env) for env in self.envs)
         limit = min(env.max_path_length for env in self.envs)
         if max_episode_steps > limit:
             raise ValueError(f"max_episode_steps {max_episode_steps} exceeds the env's limit {limit}")

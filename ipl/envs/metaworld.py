@@ -22,6 +22,8 @@ from metaworld.env_dict import ALL_V3_ENVIRONMENTS
 from metaworld.policies.policy import Policy
 from metaworld.sawyer_xyz_env import SawyerXYZEnv
 
+from ipl.envs.fast_metaworld import accelerate
+
 SUITE_TASKS = (
     "assembly-v3", "button-press-v3", "drawer-open-v3", "plate-slide-v3", "sweep-into-v3",
 )
@@ -51,11 +53,13 @@ def task_seed_sequence(task: str, seed: int, stream: int) -> np.random.SeedSeque
     return np.random.SeedSequence([int(seed), int(stream), zlib.crc32(task.encode("utf-8"))])
 
 
-def make_env(task: str, *, goal_observable: bool = False) -> SawyerXYZEnv:
+def make_env(task: str, *, goal_observable: bool = False, fast: bool = False) -> SawyerXYZEnv:
     """A raw MetaWorld env of `task`, ready to reset, with 500-step episodes.
 
     Until `set_configuration` is called it is frozen at a placeholder configuration (stream 0);
-    real uses always set one per episode.
+    real uses always set one per episode. `fast=True` switches it to the bit-identical fast path
+    of `ipl.envs.fast_metaworld` where that is proven (else it stays stock; see
+    `fast_metaworld.is_accelerated`). Dataset generation uses stock envs.
     """
     _check_task(task)
     env = ALL_V3_ENVIRONMENTS[task]()
@@ -67,6 +71,8 @@ def make_env(task: str, *, goal_observable: bool = False) -> SawyerXYZEnv:
     env.observation_space = env.sawyer_observation_space
     placeholder_rng = np.random.default_rng(task_seed_sequence(task, 0, PLACEHOLDER_STREAM))
     set_configuration(env, sample_configurations(env, placeholder_rng, 1)[0])
+    if fast:
+        accelerate(env, task)
     return env
 
 
