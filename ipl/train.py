@@ -429,6 +429,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
             "steps": total_steps, "ensemble_members": len(configs), "ensemble_index": run,
             "suite": config["suite"], "dataset": config["dataset"], **data.provenance,
             "eval_stop_on_success": config["eval"]["stop_on_success"], "precision": precision,
+            "eval_fast_env": getattr(evaluator, "fast_env", None),  # the bit-identical fast MetaWorld path
             "resumed_from_step": resumed_from,
             "wall_clock_seconds_this_session": round(finished - started, 3),
             **{k: round(v, 3) if isinstance(v, float) else v for k, v in timings.items()},
