@@ -5,6 +5,8 @@
 scale: paper          # paper | quick | smoke
 variant: paper        # paper (the paper's text) | official (the official code's values, ipl/configs/*.yaml)
 data_seed: 0          # seed of the regenerated MetaWorld datasets (one dataset per task, shared by all runs)
+data_source: regenerated  # MetaWorld data: regenerated (Appendix C, v3) | official (the IPL authors' released v2
+                          # files, fetched into resources/metaworld_official/; evaluation stays in v3)
 # group_size: 20      # uncomment (or --config group_size=20) to train that many runs per job at any scale
 
 scales:

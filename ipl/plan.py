@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from itertools import product
 
 from ipl.config import ConfigError, build_run_config, load_hparams, method_hparams
+from ipl.data import official_metaworld as official
 
 ARCH_PATTERN = re.compile(r"^(\d+)x(\d+)$")
 
@@ -41,6 +42,11 @@ class Run:
     seed: int
     sweep_key: str | None = None
     sweep_value: float | int | None = None
+    data_source: str = "regenerated"  # MetaWorld: "official" trains on the IPL authors' released files
+
+    @property
+    def official_data(self) -> bool:
+        return self.data_source == official.OFFICIAL
 
     @property
     def param(self) -> str:
@@ -49,7 +55,9 @@ class Run:
 
     @property
     def run_dir(self) -> str:
-        return (f"results/runs/{self.scale}/{self.task}/{self.method}-{self.arch}/{self.variant}/"
+        # Only official runs get the extra component: the regenerated (published) runs keep their paths.
+        task = f"{self.task}/{official.RUN_FOLDER}" if self.official_data else self.task
+        return (f"results/runs/{self.scale}/{task}/{self.method}-{self.arch}/{self.variant}/"
                 f"{self.param}/q{self.query_size}/seed{self.seed}")
 
     @property
@@ -58,7 +66,8 @@ class Run:
 
     @property
     def group_key(self) -> tuple:
-        return (self.scale, self.task, self.method, self.arch, self.variant, self.hparams, self.sweep_key, self.sweep_value)
+        key = (self.scale, self.task, self.method, self.arch, self.variant, self.hparams, self.sweep_key, self.sweep_value)
+        return key + (self.data_source,) if self.official_data else key
 
     def record(self, experiment: str) -> dict:
         """Metadata of this run for the analysis layer."""
@@ -69,6 +78,8 @@ class Run:
             "lam": self.sweep_value if self.sweep_key == "lam" else None,
             "reward_steps": self.sweep_value if self.sweep_key == "reward_steps" else None,
             "path": self.curve,
+            # Only when official, so the regenerated curves (and what Snakemake compares) stay as they were.
+            **({"data_source": self.data_source} if self.official_data else {}),
         }
 
 
@@ -79,6 +90,7 @@ class Job:
     dataset: str
     overrides: dict = field(default_factory=dict)
     external: list[str] = field(default_factory=list)  # external files (relative to the resources folder)
+    refusal: str | None = None  # why this job cannot train (the workflow stops before it, saying so)
 
     @property
     def inputs(self) -> list[str]:
@@ -152,7 +164,7 @@ def external_files(config: dict, task: str) -> list[str]:
 def experiment_external_files(config: dict, experiment: str) -> list[str]:
     spec = config["experiments"][experiment]
     if suite_of(spec["hparams"]) not in BENCHMARK_SUITES:
-        return []
+        return [official.release_relpath(t) for t in spec["tasks"]] if official.uses_official_data(config) else []
     files: list[str] = []
     for task in spec["tasks"]:
         files += [f for f in external_files(config, task) if f not in files]
@@ -176,6 +188,8 @@ def dataset_path(config: dict, scale: str, task: str) -> str:
     if task in config.get("benchmark", {}).get("datasets", {}) and not task.endswith("-v3"):
         offline = benchmark_dataset(config, task)["offline"]
         return offline if offline.startswith("minari:") else resource_path(config, offline)
+    if official.uses_official_data(config):
+        return resource_path(config, official.release_relpath(task))
     profile = config["scales"][scale]["data"]["profile"]
     return f"results/data/{profile}/{task}-seed{config['data_seed']}.h5"
 
@@ -213,6 +227,8 @@ def run_overrides(config: dict, run: Run) -> dict:
             overrides["env"] = spec["env"]
     if run.sweep_key is not None:
         overrides["algo"] = {run.sweep_key: run.sweep_value}
+    if run.official_data:
+        overrides["data_source"] = run.data_source
     return overrides
 
 
@@ -221,6 +237,8 @@ def experiment_runs(config: dict, experiment: str, scale: str | None = None) -> 
     spec = config["experiments"][experiment]
     hparams = load_hparams(spec["hparams"])
     variant = config.get("variant", "paper")
+    metaworld = suite_of(spec["hparams"]) not in BENCHMARK_SUITES
+    source = config.get("data_source", "regenerated") if metaworld else "regenerated"
     runs = []
     sweep = spec.get("sweep")
     combos = []
@@ -238,7 +256,8 @@ def experiment_runs(config: dict, experiment: str, scale: str | None = None) -> 
             if sweep is not None:
                 default = method_hparams(hparams, entry["method"], variant)["algo"].get(sweep["key"])
                 key, value = (None, None) if value == default else (sweep["key"], value)
-            runs.append(Run(scale, task, entry["method"], entry["arch"], variant, spec["hparams"], int(query_size), int(seed), key, value))
+            runs.append(Run(scale, task, entry["method"], entry["arch"], variant, spec["hparams"], int(query_size), int(seed),
+                            key, value, source))
     return runs
 
 
@@ -274,14 +293,31 @@ def plan_jobs(config: dict, scale: str | None = None) -> list[Job]:
             members = runs[start : start + group_size]
             first = members[0]
             members_tag = f"q{first.query_size}_seed{first.seed}" + (f"_x{len(members)}" if len(members) > 1 else "")
-            name = re.sub(r"[^A-Za-z0-9]+", "_", f"train_{scale}_{first.task}_{first.method}_{first.arch}_{first.variant}_{first.param}_{members_tag}")
+            task_tag = f"{first.task}_official" if first.official_data else first.task  # its own log and benchmark files
+            name = re.sub(r"[^A-Za-z0-9]+", "_", f"train_{scale}_{task_tag}_{first.method}_{first.arch}_{first.variant}_{first.param}_{members_tag}")
             overrides = run_overrides(config, first)
             overrides["data"].pop("query_size")
             job = Job(name, members, dataset_path(config, scale, first.task), overrides)
             if suite_of(first.hparams) in BENCHMARK_SUITES:
                 job.external = external_files(config, first.task)
+            elif first.official_data:
+                job.external = [official.release_relpath(first.task)]
+                job.refusal = official.oracle_refusal(first.method, job.dataset)
             jobs.append(job)
     return jobs
+
+
+def _check_official_experiment(name: str, spec: dict) -> None:
+    """Every task has a released file, and no query size asks for more pairs than a file holds."""
+    for task in spec["tasks"]:
+        try:
+            official.release_task(task)
+        except ConfigError as error:
+            raise ConfigError(f"experiments.{name}.tasks: {error}") from None
+    for query_size in spec["query_sizes"]:
+        if query_size > official.PAIRS:
+            raise ConfigError(f"config key 'experiments.{name}.query_sizes': {query_size} is larger than the "
+                              f"{official.PAIRS:,} pairs of a released MetaWorld file (data_source: official)")
 
 
 def validate_plan(config: dict) -> None:
@@ -299,6 +335,9 @@ def validate_plan(config: dict) -> None:
                 continue
             if "query_sizes" not in spec:
                 raise ConfigError(f"config key 'experiments.{name}.query_sizes': required for MetaWorld experiments")
+            if official.uses_official_data(config):  # the released files' own pairs, whatever the scale
+                _check_official_experiment(name, spec)
+                continue
             for query_size in spec["query_sizes"]:
                 if query_size > pool:
                     raise ConfigError(

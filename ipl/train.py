@@ -143,6 +143,10 @@ class TrainingData:
 
 def _metaworld_data(configs: list[dict]) -> TrainingData:
     reference = configs[0]
+    if reference.get("data_source") == "official":  # the IPL authors' released v2 files
+        from ipl.data.official_metaworld import official_training_data
+
+        return official_training_data(configs)
     by_query_size, dataset = {}, None
     for config in configs:
         key = config["data"]["query_size"]
@@ -159,7 +163,8 @@ def _metaworld_data(configs: list[dict]) -> TrainingData:
             max_envs=reference["eval"].get("max_envs"),
         )
 
-    provenance = {"dataset_sha256": file_sha256(Path(reference["dataset"])), "dataset_seed": data_seed}
+    provenance = {"dataset_sha256": file_sha256(Path(reference["dataset"])), "dataset_seed": data_seed,
+                  "data_source": "regenerated"}
     return TrainingData([by_query_size[c["data"]["query_size"]] for c in configs], None, make_evaluator, provenance)
 
 

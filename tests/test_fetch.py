@@ -191,7 +191,7 @@ def test_local_sums_file_format(tmp_path):
 
 def test_registry_entries_and_checksums():
     reg = load_registry()
-    assert len(reg) == 48
+    assert len(reg) == 54  # 48 for the benchmark track, 6 MetaWorld files of the IPL release
     pt = {k.removeprefix("preference_transformer/"): v for k, v in reg.items() if k.startswith("preference_transformer/")}
     assert len(pt) == 40
     assert {k: v.sha256 for k, v in pt.items() if v.sha256} == known_checksums()

@@ -323,3 +323,49 @@ robomimic/can/mh/low_dim.hdf5:
   source: "RoboMimic v0.1 can mh low_dim; URL from DATASET_REGISTRY in robomimic/__init__.py (robomimic 0.1.0)"
   licence: null
   notes: "licence not stated in the registry; see the robomimic project"
+
+# --- The IPL authors' MetaWorld preference files (6), used with data_source: official. Each holds 10,000
+# labelled pairs of 25-step segments made on MetaWorld v2 (../shared/reference/official-code.md, §4.2). The
+# project has no copy, so no digest is known: the first copy a user accepts is pinned in SHA256SUMS.local. ---
+
+metaworld_official/assembly-v2_10000.npz:
+  url: https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/metaworld/assembly-v2_10000.npz
+  sha256: null
+  source: "IPL release, github.com/jhejna/inverse-preference-learning, datasets/metaworld/ (release commit 8037b84); labels from the MetaWorld v2 ground-truth reward"
+  licence: MIT (inverse-preference-learning LICENSE)
+  notes: "the project has no copy, so no digest is known"
+
+metaworld_official/button-press-v2_10000.npz:
+  url: https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/metaworld/button-press-v2_10000.npz
+  sha256: null
+  source: "IPL release, github.com/jhejna/inverse-preference-learning, datasets/metaworld/ (release commit 8037b84); labels from the MetaWorld v2 ground-truth reward"
+  licence: MIT (inverse-preference-learning LICENSE)
+  notes: "the project has no copy, so no digest is known"
+
+metaworld_official/door-close-v2_10000.npz:
+  url: https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/metaworld/door-close-v2_10000.npz
+  sha256: null
+  source: "IPL release, github.com/jhejna/inverse-preference-learning, datasets/metaworld/ (release commit 8037b84); labels from the MetaWorld v2 ground-truth reward"
+  licence: MIT (inverse-preference-learning LICENSE)
+  notes: "the project has no copy, so no digest is known"
+
+metaworld_official/drawer-open-v2_10000.npz:
+  url: https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/metaworld/drawer-open-v2_10000.npz
+  sha256: null
+  source: "IPL release, github.com/jhejna/inverse-preference-learning, datasets/metaworld/ (release commit 8037b84); labels from the MetaWorld v2 ground-truth reward"
+  licence: MIT (inverse-preference-learning LICENSE)
+  notes: "the project has no copy, so no digest is known"
+
+metaworld_official/plate-slide-v2_10000.npz:
+  url: https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/metaworld/plate-slide-v2_10000.npz
+  sha256: null
+  source: "IPL release, github.com/jhejna/inverse-preference-learning, datasets/metaworld/ (release commit 8037b84); labels from the MetaWorld v2 ground-truth reward"
+  licence: MIT (inverse-preference-learning LICENSE)
+  notes: "the project has no copy, so no digest is known"
+
+metaworld_official/sweep-into-v2_10000.npz:
+  url: https://raw.githubusercontent.com/jhejna/inverse-preference-learning/main/datasets/metaworld/sweep-into-v2_10000.npz
+  sha256: null
+  source: "IPL release, github.com/jhejna/inverse-preference-learning, datasets/metaworld/ (release commit 8037b84); labels from the MetaWorld v2 ground-truth reward"
+  licence: MIT (inverse-preference-learning LICENSE)
+  notes: "the project has no copy, so no digest is known"

@@ -1,4 +1,5 @@
-# External files of the D4RL / RoboMimic track: each is an output fetched from its public source
+# External files of the D4RL / RoboMimic track (and, with data_source: official, the IPL authors'
+# MetaWorld preference files): each is an output fetched from its public source
 # (ipl/data/external_files.yaml) into the resources folder, then checked against its SHA-256 before
 # any job reads it. Fetching runs on the machine that runs Snakemake (a cluster's login node has the
 # network its compute nodes may lack) and before training (priority), so a file that is absent and
@@ -10,7 +11,7 @@
 # later run checks it against that; a file the project does have a SHA-256 for must match it.
 RESOURCES = config["benchmark"]["resources"].rstrip("/")
 ALLOW_UNPINNED = "--allow-unpinned" if config["benchmark"].get("allow_unpinned") else ""
-EXTERNAL = r"(d4rl|robomimic|preference_transformer)/.+"
+EXTERNAL = r"(d4rl|robomimic|preference_transformer|metaworld_official)/.+"
 
 localrules:
     fetch_external,

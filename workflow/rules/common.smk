@@ -55,6 +55,8 @@ def job_inputs(job):
       - an input plus a "changed" stamp made by rule dataset_changed, when its content differs:
         the runs trained on other data, so they rerun.
     """
+    if job.refusal:  # e.g. oracle IQL on the released MetaWorld files: stop the DAG before training
+        return refused_input(job.refusal)
     if job.external or job.dataset.startswith("minari:"):
         return job.inputs
     if not all(os.path.exists(p) for p in job.curves + job.metas):
@@ -66,6 +68,14 @@ def job_inputs(job):
     if recorded == {current}:
         return [ancient(job.dataset)]
     return [job.dataset, f"{job.dataset}.changed-{current[:16]}"]
+
+
+def refused_input(message):
+    """An input function that fails with ``message`` when a target needs the job, and only then."""
+    def refuse(wildcards):
+        raise ValueError(message)
+
+    return refuse
 
 
 @functools.lru_cache(maxsize=None)

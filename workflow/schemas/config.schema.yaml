@@ -12,6 +12,11 @@ properties:
   data_seed:
     type: integer
     minimum: 0
+  data_source:
+    enum: [regenerated, official]
+    description: >-
+      MetaWorld training data: regenerated (Appendix C, MetaWorld v3) or official (the IPL authors'
+      released v2 preference files, <resources>/metaworld_official/<task>_10000.npz); evaluation is in v3 either way
   group_size:
     type: integer
     minimum: 1
