@@ -4,6 +4,7 @@
 
 scale: paper          # paper | quick | smoke
 variant: paper        # paper (the paper's text) | official (the official code's values, ipl/configs/*.yaml)
+precision: fp32       # fp32 (the paper's) | bf16: hidden-layer matmuls on the AMX units; its runs live in <variant>-bf16/ folders
 data_seed: 0          # seed of the regenerated MetaWorld datasets (one dataset per task, shared by all runs)
 data_source: regenerated  # MetaWorld data: regenerated (Appendix C, v3) | official (the IPL authors' released v2
                           # files, fetched into resources/metaworld_official/; evaluation stays in v3)

@@ -43,6 +43,7 @@ class Run:
     sweep_key: str | None = None
     sweep_value: float | int | None = None
     data_source: str = "regenerated"  # MetaWorld: "official" trains on the IPL authors' released files
+    precision: str = "fp32"  # network.precision: bf16 runs the hidden layers' matmuls in bfloat16
 
     @property
     def official_data(self) -> bool:
@@ -54,10 +55,16 @@ class Run:
         return "default" if self.sweep_key is None else f"{self.sweep_key}{self.sweep_value:g}"
 
     @property
+    def setting(self) -> str:
+        """Folder component of the hyperparameter variant, and of the precision when it is not fp32
+        (fp32 runs keep the paths the published runs have)."""
+        return self.variant if self.precision == "fp32" else f"{self.variant}-{self.precision}"
+
+    @property
     def run_dir(self) -> str:
         # Only official runs get the extra component: the regenerated (published) runs keep their paths.
         task = f"{self.task}/{official.RUN_FOLDER}" if self.official_data else self.task
-        return (f"results/runs/{self.scale}/{task}/{self.method}-{self.arch}/{self.variant}/"
+        return (f"results/runs/{self.scale}/{task}/{self.method}-{self.arch}/{self.setting}/"
                 f"{self.param}/q{self.query_size}/seed{self.seed}")
 
     @property
@@ -67,7 +74,8 @@ class Run:
     @property
     def group_key(self) -> tuple:
         key = (self.scale, self.task, self.method, self.arch, self.variant, self.hparams, self.sweep_key, self.sweep_value)
-        return key + (self.data_source,) if self.official_data else key
+        key += (self.data_source,) if self.official_data else ()
+        return key + ((self.precision,) if self.precision != "fp32" else ())
 
     def record(self, experiment: str) -> dict:
         """Metadata of this run for the analysis layer."""
@@ -80,6 +88,7 @@ class Run:
             "path": self.curve,
             # Only when official, so the regenerated curves (and what Snakemake compares) stay as they were.
             **({"data_source": self.data_source} if self.official_data else {}),
+            **({"precision": self.precision} if self.precision != "fp32" else {}),
         }
 
 
@@ -229,6 +238,8 @@ def run_overrides(config: dict, run: Run) -> dict:
         overrides["algo"] = {run.sweep_key: run.sweep_value}
     if run.official_data:
         overrides["data_source"] = run.data_source
+    if run.precision != "fp32":
+        overrides["network"]["precision"] = run.precision
     return overrides
 
 
@@ -257,7 +268,7 @@ def experiment_runs(config: dict, experiment: str, scale: str | None = None) -> 
                 default = method_hparams(hparams, entry["method"], variant)["algo"].get(sweep["key"])
                 key, value = (None, None) if value == default else (sweep["key"], value)
             runs.append(Run(scale, task, entry["method"], entry["arch"], variant, spec["hparams"], int(query_size), int(seed),
-                            key, value, source))
+                            key, value, source, config.get("precision", "fp32")))
     return runs
 
 
@@ -294,7 +305,7 @@ def plan_jobs(config: dict, scale: str | None = None) -> list[Job]:
             first = members[0]
             members_tag = f"q{first.query_size}_seed{first.seed}" + (f"_x{len(members)}" if len(members) > 1 else "")
             task_tag = f"{first.task}_official" if first.official_data else first.task  # its own log and benchmark files
-            name = re.sub(r"[^A-Za-z0-9]+", "_", f"train_{scale}_{task_tag}_{first.method}_{first.arch}_{first.variant}_{first.param}_{members_tag}")
+            name = re.sub(r"[^A-Za-z0-9]+", "_", f"train_{scale}_{task_tag}_{first.method}_{first.arch}_{first.setting}_{first.param}_{members_tag}")
             overrides = run_overrides(config, first)
             overrides["data"].pop("query_size")
             job = Job(name, members, dataset_path(config, scale, first.task), overrides)

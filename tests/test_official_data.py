@@ -291,7 +291,10 @@ def test_table6_smoke_dag_on_test_made_release_files(tmp_path):
     table6 = pd.read_csv(cwd / "results" / "table6.csv")
     trained = table6[table6["n_seeds"] > 0]  # the table keeps a row for every paper cell
     assert set(trained["task"]) == set(tasks) and len(trained) == 2 * 3 * 4 and set(table6["scale"]) == {"smoke"}
-    curves = pd.read_csv(cwd / "results" / "smoke" / "curves" / "table6.csv")
+    # The official-data results have a folder of their own: the regenerated tables are never replaced.
+    assert (cwd / "results/smoke/official-data/table6.csv").read_bytes() == (cwd / "results/table6.csv").read_bytes()
+    assert not (cwd / "results/smoke/table6.csv").exists()
+    curves = pd.read_csv(cwd / "results" / "smoke" / "official-data" / "curves" / "table6.csv")
     assert set(curves["data_source"]) == {"official"} and set(curves["task"]) == set(tasks)
     assert sorted(curves["step"].unique()) == [0, 20, 40]  # trained, and evaluated in MetaWorld v3
     assert not (cwd / "results" / "data" / "tiny").exists()  # nothing regenerated

@@ -220,3 +220,12 @@ def test_finished_only_aggregates_without_training(tmp_path):
     counts = job_counts(out.stdout + out.stderr)
     assert {"curves", "table6"} <= set(counts)
     assert not [rule for rule in counts if rule.startswith("train_") or rule == "make_dataset"], counts
+
+
+def test_bf16_runs_and_results_live_apart_from_fp32(tmp_path):
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "-n", "results/table6.csv", "--config", "scale=quick", "precision=bf16")
+    text = out.stdout + out.stderr
+    assert "results/quick/bf16/table6.csv" in text and "/paper-bf16/default/" in text
+    assert "network.precision=bf16" in text
+    assert "results/quick/table6.csv" not in text.replace("results/quick/bf16/", "")

@@ -42,7 +42,15 @@ def records_json(experiment):
 
 # Each scale's tables, curves and figures live in their own folder, so no run at one scale overwrites
 # or invalidates another's; results/<name> is a copy for the configured scale (rule current_scale).
-OUT = f"results/{SCALE}"
+# Settings that change results get a subfolder of their own too (results/<scale>/official-data/,
+# results/<scale>/bf16/): a comparison run never replaces the published tables of the default setting.
+SETTING = "/".join(
+    part for part in (
+        "official-data" if config.get("data_source", "regenerated") == "official" else "",
+        config.get("precision", "fp32") if config.get("precision", "fp32") != "fp32" else "",
+    ) if part
+)
+OUT = f"results/{SCALE}" + (f"/{SETTING}" if SETTING else "")
 
 
 def job_inputs(job):

@@ -21,6 +21,12 @@ properties:
     type: integer
     minimum: 1
     description: runs per training job for every scale (overrides scales.<scale>.group_size)
+  precision:
+    enum: [fp32, bf16]
+    description: >-
+      network.precision of every run: fp32 (the paper's) or bf16 (the hidden layers' matmuls in
+      bfloat16 on the CPU's AMX units; weights, optimiser state and outputs stay fp32). bf16 runs
+      live in their own folders (<variant>-bf16), so they never mix with fp32 runs
   finished_only:
     type: boolean
     description: >-
