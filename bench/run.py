@@ -4,14 +4,16 @@
     python bench/run.py --repeats 30    # shorter
 
 Measures
-  1. seed-steps per second of the update: K separate runs stepped one after another (the naive
-     loop) vs the same K runs as one batched ensemble, for 2x64 and 3x256 networks;
-  2. the 3x256 IPL-IQL update's achieved FLOP rate (FLOPs counted by torch's FlopCounterMode) vs a
-     plain matmul of the update's dominant shape, timed in the same run;
-  3. evaluation env-steps per second (the evaluator, batched policy call) vs a bare env.step loop
-     over the same simulators;
-  4. projected CPU-hours of paper-scale Table 6 and Table 2 from those rates, naive vs ours;
+  1. ms per seed-step of every method's update: K separate fp32 runs one after another (the naive
+     loop), the same K runs as one fp32 ensemble, and as one bf16 ensemble (AMX);
+  2. the fraction of the fp32 and of the bf16 matmul rate (a batched matmul of the update's
+     dominant shape, timed in the same run) each update reaches, from FLOPs counted by torch;
+  3. evaluation env-steps per second, median of 5 repeats per task: the evaluator (pooled
+     simulators, batched policy call, metaworld's fast path) vs a bare loop of stock env.step;
+  4. projected CPU-hours of paper-scale Table 6 and Table 2 from those rates and the early-stop
+     fraction the published runs' evaluations measured: naive, fp32 ensemble, bf16 ensemble;
   5. peak resident memory of one real training job (a subprocess of ``python -m ipl train``).
+Writes results/bench/bench.json (everything) and results/bench/summary.json (the headline ratios).
 Run it on an otherwise idle machine: the ratios compare numbers measured side by side, but a busy
 machine makes both sides noisy.
 """
@@ -41,6 +43,7 @@ from ipl.config import build_run_config  # noqa: E402
 from ipl.data.metaworld_offline import generate_metaworld_dataset  # noqa: E402
 from ipl.data.windows import PreferenceWindowSampler  # noqa: E402
 from ipl.envs.metaworld import make_env, set_configuration, eval_configurations  # noqa: E402
+from ipl.networks import compute_precision  # noqa: E402
 from ipl.evaluation import MetaWorldEvaluator  # noqa: E402
 from ipl.plan import experiment_runs  # noqa: E402
 from ipl.train import load_preference_data  # noqa: E402
@@ -61,14 +64,41 @@ def timed(fn, repeats: int) -> float:
     return float(np.median(samples))
 
 
+def matmul_rates(hidden: int, members: int, rows: int, repeats: int) -> dict[str, float]:
+    """GFLOP/s of the update's dominant matmul, a batched (members, rows, hidden) @ (hidden, hidden),
+    in fp32 and in bf16 (the CPU's AMX units), timed side by side."""
+    a, b = torch.randn(members, rows, hidden), torch.randn(members, hidden, hidden)
+    rates = {}
+    for precision, dtype in (("fp32", torch.float32), ("bf16", torch.bfloat16)):
+        x, y = a.to(dtype), b.to(dtype)
+        seconds = timed(lambda: [torch.bmm(x, y) for _ in range(20)], repeats) / 20
+        rates[precision] = 2 * members * rows * hidden * hidden / seconds / 1e9
+    return rates
+
+
+def update_flops(config: dict, segments) -> int:
+    """FLOPs of one run's update (torch's FlopCounterMode)."""
+    from torch.utils.flop_counter import FlopCounterMode
+
+    agent = make_agent(config, 39, 4, [1])
+    batch = PreferenceWindowSampler([segments], 16, 16, [1]).sample()
+    counter = FlopCounterMode(display=False)
+    with counter:
+        agent.update(batch, 0)
+    return counter.get_total_flops()
+
+
 def update_rates(dataset: Path, method: str, hidden: list[int], members: int, repeats: int) -> dict:
+    """ms per seed-step of one method: K separate fp32 runs one after another (the naive loop), the
+    same K runs as one fp32 ensemble and as one bf16 ensemble; and the fraction of the fp32 and of
+    the bf16 matmul rate each reaches."""
     config = build_run_config("metaworld", method, task="button-press-v3", dataset=dataset, seed=1,
                               overrides={"network": {"hidden": hidden}})
     _, segments = load_preference_data(config)
     seeds = list(range(1, members + 1))
     separate = [make_agent(config, 39, 4, [s]) for s in seeds]
     separate_samplers = [PreferenceWindowSampler([segments], 16, 16, [s]) for s in seeds]
-    batched = make_agent(config, 39, 4, seeds)
+    batched = {p: make_agent(config, 39, 4, seeds) for p in ("fp32", "bf16")}
     batched_sampler = PreferenceWindowSampler([segments] * members, 16, 16, seeds)
     step = {"i": 0}
 
@@ -77,46 +107,40 @@ def update_rates(dataset: Path, method: str, hidden: list[int], members: int, re
             agent.update(sampler.sample(), step["i"])
         step["i"] += 1
 
-    def ensemble():
-        batched.update(batched_sampler.sample(), step["i"])
-        step["i"] += 1
+    def ensemble(precision):
+        def run():
+            with compute_precision(precision):
+                batched[precision].update(batched_sampler.sample(), step["i"])
+            step["i"] += 1
+        return run
 
-    naive_s, ensemble_s = timed(naive, repeats), timed(ensemble, repeats)
+    seconds = {"naive": timed(naive, repeats), "fp32": timed(ensemble("fp32"), repeats),
+               "bf16": timed(ensemble("bf16"), repeats)}
+    flops = update_flops(config, segments)
+    # The first hidden layer's shape: 2 critics x K runs, 480 window transitions.
+    rates = matmul_rates(hidden[0], 2 * members, 480, max(5, repeats // 4))
+    achieved = {p: flops * members / seconds[p] / 1e9 for p in ("fp32", "bf16")}
     return {
         "method": method, "arch": f"{len(hidden)}x{hidden[0]}", "members": members,
-        "naive_seed_steps_per_s": members / naive_s, "ensemble_seed_steps_per_s": members / ensemble_s,
-        "speedup": naive_s / ensemble_s, "naive_ms_per_seed_step": 1000 * naive_s / members,
-        "ensemble_ms_per_seed_step": 1000 * ensemble_s / members,
+        "naive_ms_per_seed_step": 1000 * seconds["naive"] / members,
+        "ensemble_ms_per_seed_step": 1000 * seconds["fp32"] / members,
+        "ensemble_bf16_ms_per_seed_step": 1000 * seconds["bf16"] / members,
+        "speedup": seconds["naive"] / seconds["fp32"],
+        "bf16_speedup_vs_fp32_ensemble": seconds["fp32"] / seconds["bf16"],
+        "update_flops_per_seed_step": flops,
+        "achieved_gflops_per_s": achieved,
+        "matmul_gflops_per_s": rates,
+        "fraction_of_fp32_matmul_rate": {p: achieved[p] / rates["fp32"] for p in achieved},
+        "fraction_of_bf16_matmul_rate": {p: achieved[p] / rates["bf16"] for p in achieved},
     }
 
 
-def flop_rate(dataset: Path, repeats: int) -> dict:
-    from torch.utils.flop_counter import FlopCounterMode
-
-    config = build_run_config("metaworld", "ipl_iql", task="button-press-v3", dataset=dataset, seed=1)
-    _, segments = load_preference_data(config)
-    agent = make_agent(config, 39, 4, [1])
-    sampler = PreferenceWindowSampler([segments], 16, 16, [1])
-    batch = sampler.sample()
-    counter = FlopCounterMode(display=False)
-    with counter:
-        agent.update(batch, 0)
-    flops = counter.get_total_flops()
-    update_s = timed(lambda: agent.update(batch, 0), repeats)
-    # The update's dominant matmul: 480 transitions through a 256x256 hidden layer.
-    a, b = torch.randn(480, 256), torch.randn(256, 256)
-    matmul_s = timed(lambda: [torch.mm(a, b) for _ in range(50)], repeats) / 50
-    matmul_rate = 2 * 480 * 256 * 256 / matmul_s
-    return {
-        "update_flops": flops, "update_ms": 1000 * update_s, "update_gflops_per_s": flops / update_s / 1e9,
-        "matmul_shape": "480x256 @ 256x256", "matmul_gflops_per_s": matmul_rate / 1e9,
-        "fraction_of_matmul_rate": (flops / update_s) / matmul_rate,
-    }
-
-
-def evaluation_rate(task: str, episodes: int, steps: int) -> dict:
+def evaluation_rate(task: str, episodes: int, steps: int, repeats: int = 5) -> dict:
+    """Env steps per second, the median of ``repeats``: the evaluator as training uses it (pooled
+    simulators, one batched policy call per step, metaworld's fast path where proven) against a bare
+    loop of stock metaworld ``env.step`` replaying the same actions, and the naive evaluation loop
+    (one episode at a time, one policy call per step, stock envs)."""
     weights = torch.randn(1, 39, 4, generator=torch.Generator().manual_seed(0)) * 0.1
-
     recorded = []
 
     def policy(obs):
@@ -127,33 +151,35 @@ def evaluation_rate(task: str, episodes: int, steps: int) -> dict:
     # One wave holds every episode, so recorded[t][e] is episode e's action at step t.
     evaluator = MetaWorldEvaluator(task, seed=0, episodes=episodes, runs=1, max_episode_steps=steps, max_envs=episodes)
     evaluator.evaluate(policy)  # warm-up
-    recorded.clear()
-    start = time.perf_counter()
-    result = evaluator.evaluate(policy)
-    evaluator_rate = result.env_steps / (time.perf_counter() - start)
-
-    # The bare loop replays exactly those actions, so both sides simulate the same physics.
-    envs = [make_env(task) for _ in range(episodes)]
-    for env, configuration in zip(envs, eval_configurations(task, 0, episodes)):
+    stock = [make_env(task, fast=False) for _ in range(episodes)]
+    for env, configuration in zip(stock, eval_configurations(task, 0, episodes)):
         set_configuration(env, configuration)
-    start = time.perf_counter()
-    for e, env in enumerate(envs):
-        env.reset()
-        for t in range(steps):
-            env.step(recorded[t][e])
-    bare_rate = episodes * steps / (time.perf_counter() - start)
-
-    # The naive evaluation loop: one episode at a time, one policy call per env step.
-    start = time.perf_counter()
-    for env in envs:
-        obs, _ = env.reset()
-        for _ in range(steps):
-            with torch.no_grad():
-                act = policy(torch.as_tensor(obs, dtype=torch.float32).reshape(1, 1, -1))
-            obs, *_ = env.step(act.reshape(-1).numpy().astype(np.float64))
-    naive_rate = episodes * steps / (time.perf_counter() - start)
-    return {"task": task, "evaluator_env_steps_per_s": evaluator_rate, "bare_env_steps_per_s": bare_rate,
-            "naive_eval_env_steps_per_s": naive_rate, "evaluator_slowdown": bare_rate / evaluator_rate - 1.0}
+    rates = {"evaluator": [], "stock": [], "naive": []}
+    for _ in range(repeats):
+        recorded.clear()
+        start = time.perf_counter()
+        result = evaluator.evaluate(policy)
+        rates["evaluator"].append(result.env_steps / (time.perf_counter() - start))
+        # The bare loop replays exactly those actions, so both sides simulate the same physics.
+        start = time.perf_counter()
+        for e, env in enumerate(stock):
+            env.reset()
+            for t in range(steps):
+                env.step(recorded[t][e])
+        rates["stock"].append(episodes * steps / (time.perf_counter() - start))
+        start = time.perf_counter()
+        for env in stock:
+            obs, _ = env.reset()
+            for _ in range(steps):
+                with torch.no_grad():
+                    act = policy(torch.as_tensor(obs, dtype=torch.float32).reshape(1, 1, -1))
+                obs, *_ = env.step(act.reshape(-1).numpy().astype(np.float64))
+        rates["naive"].append(episodes * steps / (time.perf_counter() - start))
+    evaluator.close()
+    median = {k: float(np.median(v)) for k, v in rates.items()}
+    return {"task": task, "repeats": repeats, "evaluator_env_steps_per_s": median["evaluator"],
+            "stock_env_steps_per_s": median["stock"], "naive_eval_env_steps_per_s": median["naive"],
+            "evaluator_speedup_vs_stock_env_step": median["evaluator"] / median["stock"]}
 
 
 def peak_memory(dataset: Path, out_dir: Path) -> dict:
@@ -167,25 +193,47 @@ def peak_memory(dataset: Path, out_dir: Path) -> dict:
     return {"job": "ipl_iql 3x256, 20 eval episodes", "peak_rss_mb": meta["peak_rss_mb"]}
 
 
-def projections(updates: list[dict], evals: dict[str, dict]) -> dict:
-    """Paper-scale CPU-hours of Table 6 and Table 2: updates at the measured per-seed-step costs,
-    evaluation at the measured env-step rates (81 evaluations x 20 episodes x 500 steps per run)."""
+def early_stop_fractions(runs_root: Path) -> dict[tuple[str, str], float]:
+    """Env steps the published runs' evaluations took, as a fraction of full-length episodes, per
+    (task, method): what ending episodes at the first success saves. Measured at the quick scale,
+    where policies succeed less often than after the paper's 200k steps, so it errs on the costly side."""
+    fractions: dict[tuple[str, str], list[float]] = {}
+    for meta_path in sorted(runs_root.glob("*/*/*/*/q*/seed*/meta.json")):
+        meta = json.loads(meta_path.read_text())
+        config = yaml.safe_load((meta_path.parent / "config.yaml").read_text())
+        if not meta.get("eval_stop_on_success") or not meta.get("eval_env_steps"):
+            continue
+        schedule = config["schedule"]
+        full = ((schedule["steps"] // schedule["eval_every"] + 1) * schedule["eval_episodes"]
+                * config["eval"].get("max_episode_steps", 500) * meta.get("ensemble_members", 1))
+        fractions.setdefault((meta["task"], meta["method"]), []).append(min(1.0, meta["eval_env_steps"] / full))
+    return {key: float(np.mean(values)) for key, values in fractions.items()}
+
+
+def projections(updates: list[dict], evals: dict[str, dict], fractions: dict) -> dict:
+    """Paper-scale CPU-hours of Table 6 and Table 2 per setting: updates at the measured per-seed-step
+    costs (naive fp32 loop, fp32 ensemble, bf16 ensemble), evaluation (81 evaluations x 20 episodes x
+    up to 500 steps per run) at the measured env-step rates: the naive loop at full length on stock
+    metaworld, ours with the evaluator and the measured early-stop fraction (1 where none was measured)."""
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     by_key = {(u["method"], u["arch"]): u for u in updates}
     eval_steps_per_run = (200_000 // 2500 + 1) * 20 * 500
     out = {}
     for table in ("table6", "table2"):
-        naive = ours = 0.0
+        totals = {"naive": 0.0, "fp32": 0.0, "bf16": 0.0}
+        missing = set()
         for run in experiment_runs(config, table, "paper"):
             rate = by_key.get((run.method, run.arch))
             if rate is None:
+                missing.add(f"{run.method} {run.arch}")
                 continue
             env = evals.get(run.task) or next(iter(evals.values()))
-            eval_naive = eval_steps_per_run / env["naive_eval_env_steps_per_s"]
-            eval_ours = eval_steps_per_run / env["evaluator_env_steps_per_s"]
-            naive += 200_000 * rate["naive_ms_per_seed_step"] / 1000 + eval_naive
-            ours += 200_000 * rate["ensemble_ms_per_seed_step"] / 1000 + eval_ours
-        out[table] = {"naive_cpu_hours": naive / 3600, "ours_cpu_hours": ours / 3600, "ratio": ours / naive}
+            ours_eval = eval_steps_per_run * fractions.get((run.task, run.method), 1.0) / env["evaluator_env_steps_per_s"]
+            totals["naive"] += 200_000 * rate["naive_ms_per_seed_step"] / 1000 + eval_steps_per_run / env["stock_env_steps_per_s"]
+            totals["fp32"] += 200_000 * rate["ensemble_ms_per_seed_step"] / 1000 + ours_eval
+            totals["bf16"] += 200_000 * rate["ensemble_bf16_ms_per_seed_step"] / 1000 + ours_eval
+        out[table] = {f"{k}_cpu_hours": v / 3600 for k, v in totals.items()}
+        out[table]["not_counted"] = sorted(missing)
     return out
 
 
@@ -196,48 +244,70 @@ def main() -> None:
                         help="runs per batched ensemble for the small nets (Table 6: 5 seeds x 4 query sizes)")
     parser.add_argument("--members-large", type=int, default=5, help="runs per ensemble for the 3x256 nets")
     parser.add_argument("--out", default=str(ROOT / "results" / "bench"))
+    parser.add_argument("--dataset", default=None,
+                        help="a paper-scale MetaWorld dataset to reuse (default: generate one, ~3 minutes)")
+    parser.add_argument("--eval-repeats", type=int, default=5, help="repeats per task of the evaluation rates")
     args = parser.parse_args()
     torch.set_num_threads(1)
 
     with tempfile.TemporaryDirectory() as tmp:
         # A paper-scale dataset (~3 minutes), so the memory figure is the real job's.
-        dataset = generate_metaworld_dataset("button-press-v3", 0, Path(tmp) / "bench.h5", episodes_per_block=100,
-                                             episode_length=500, pool_size=10000, progress=False)
+        dataset = Path(args.dataset) if args.dataset else generate_metaworld_dataset(
+            "button-press-v3", 0, Path(tmp) / "bench.h5", episodes_per_block=100, episode_length=500,
+            pool_size=10000, progress=False)
         updates = []
         for method, hidden in (("ipl_awac", [64, 64]), ("mr_iql", [64, 64]), ("mr_iql", [35, 35]),
                                ("ipl_iql", [256, 256, 256]), ("mr_iql", [256, 256, 256])):
             small = hidden[0] < 256
             repeats = args.repeats if small else max(5, args.repeats // 4)
             members = args.members if small else args.members_large
-            updates.append(update_rates(dataset, method, hidden, members, repeats))
-            print(f"update {method:9s} {updates[-1]['arch']:6s}: ensemble of {members} is "
-                  f"{updates[-1]['speedup']:.2f}x the naive loop's seed-steps/s", flush=True)
-        flops = flop_rate(dataset, max(5, args.repeats // 4))
-        print(f"3x256 update: {flops['update_gflops_per_s']:.1f} GFLOP/s = {flops['fraction_of_matmul_rate']:.0%} "
-              f"of a {flops['matmul_shape']} matmul ({flops['matmul_gflops_per_s']:.1f} GFLOP/s)", flush=True)
+            u = update_rates(dataset, method, hidden, members, repeats)
+            updates.append(u)
+            print(f"update {method:9s} {u['arch']:6s} (K={members}): naive {u['naive_ms_per_seed_step']:.2f}, "
+                  f"fp32 ensemble {u['ensemble_ms_per_seed_step']:.2f} ({u['speedup']:.2f}x naive), bf16 ensemble "
+                  f"{u['ensemble_bf16_ms_per_seed_step']:.2f} ms/seed-step ({u['bf16_speedup_vs_fp32_ensemble']:.2f}x fp32); "
+                  f"{u['fraction_of_fp32_matmul_rate']['fp32']:.0%} of the fp32 and "
+                  f"{u['fraction_of_bf16_matmul_rate']['bf16']:.0%} of the bf16 matmul rate", flush=True)
         evals = {}
         for task in TABLE2_TASKS:
-            evals[task] = evaluation_rate(task, episodes=20, steps=100)
-            print(f"evaluation {task}: {evals[task]['evaluator_env_steps_per_s']:.0f} env-steps/s vs bare "
-                  f"{evals[task]['bare_env_steps_per_s']:.0f} ({evals[task]['evaluator_slowdown']:+.1%})", flush=True)
-        projected = projections(updates, evals)
+            evals[task] = evaluation_rate(task, episodes=20, steps=100, repeats=args.eval_repeats)
+            e = evals[task]
+            print(f"evaluation {task}: evaluator {e['evaluator_env_steps_per_s']:.0f} vs stock env.step "
+                  f"{e['stock_env_steps_per_s']:.0f} env-steps/s ({e['evaluator_speedup_vs_stock_env_step']:.2f}x)", flush=True)
+        fractions = early_stop_fractions(ROOT / "results" / "runs" / "quick")
+        projected = projections(updates, evals, fractions)
         for table, p in projected.items():
-            print(f"paper-scale {table}: {p['ours_cpu_hours']:.0f} CPU-h vs naive {p['naive_cpu_hours']:.0f} "
-                  f"({p['ratio']:.0%})", flush=True)
+            print(f"paper-scale {table}: naive {p['naive_cpu_hours']:.0f}, fp32 ensemble {p['fp32_cpu_hours']:.0f}, "
+                  f"bf16 ensemble {p['bf16_cpu_hours']:.0f} CPU-hours", flush=True)
         memory = peak_memory(dataset, Path(tmp) / "run")
         print(f"peak RSS of one training job: {memory['peak_rss_mb']:.0f} MB", flush=True)
 
+    default_precision = yaml.safe_load((ROOT / "ipl/configs/metaworld.yaml").read_text())["common"]["network"]["precision"]
+    by_key = {(u["method"], u["arch"]): u for u in updates}
+    small = [by_key[k]["speedup"] for k in (("ipl_awac", "2x64"), ("mr_iql", "2x64"), ("mr_iql", "2x35"))]
+    summary = {
+        # With the suite's defaults: ensembles, early-stopped evaluation, the default precision.
+        "table6_paper_cpu_hours": projected["table6"][f"{default_precision}_cpu_hours"],
+        "table2_paper_cpu_hours": projected["table2"][f"{default_precision}_cpu_hours"],
+        "small_net_ensemble_speedup_vs_naive": min(small),
+        "ipl_iql_3x256_speedup_vs_fp32_ensemble": by_key[("ipl_iql", "3x256")]["bf16_speedup_vs_fp32_ensemble"],
+        "evaluator_speedup_vs_stock_env_step": min(evals[t]["evaluator_speedup_vs_stock_env_step"] for t in TABLE2_TASKS),
+        "peak_rss_mb": memory["peak_rss_mb"],
+    }
     report = {
         "measured_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "torch_threads": 1,
                     "load_average_at_end": os.getloadavg()},
-        "versions": package_versions(),
-        "members": {"small_nets": args.members, "3x256": args.members_large}, "updates": updates, "flops": flops, "evaluation": evals,
-        "projected_paper_scale": projected, "memory": memory,
+        "versions": package_versions(), "default_precision": default_precision,
+        "members": {"small_nets": args.members, "3x256": args.members_large}, "updates": updates,
+        "evaluation": evals, "early_stop_fraction": {f"{t} {m}": f for (t, m), f in sorted(fractions.items())},
+        "projected_paper_scale": projected, "memory": memory, "summary": summary,
     }
     out = Path(args.out)
     atomic_write_text(out / "bench.json", json.dumps(report, indent=2) + "\n")
-    print(f"wrote {out / 'bench.json'}")
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    print(json.dumps(summary, indent=2))
+    print(f"wrote {out / 'bench.json'} and {out / 'summary.json'}")
 
 
 if __name__ == "__main__":
