@@ -26,9 +26,18 @@ SITE_NAME = "IPL reproduction"
 ARTIFACT_PAGES = sorted(a.page.replace(".md", ".html") for a in ARTIFACTS if a.page)
 
 
+# The pictures the smoke DAG can draw (from Tables 6 and 2, the controls, Figures 5 and 6's MetaWorld sweeps).
+SMOKE_PICTURES = ("paper_vs_ours", "table6_curves", "table2_curves", "controls_curves", "fig6_available")
+
+
 @pytest.fixture(scope="module")
 def site(smoke_workdir):
-    """The smoke workdir after `snakemake --cores 2 site`; returns the built HTML folder."""
+    """The smoke workdir after `snakemake --cores 2 site`, first without the pictures (the site never
+    needs them), then after `snakemake pictures` and `site` again; returns the built HTML folder."""
+    snakemake(smoke_workdir, "--cores", "2", "site", "--config", "scale=smoke")
+    drawn = sorted(p.name for p in (smoke_workdir / "site_html/assets/figures").glob("*.png"))
+    assert not [p for p in drawn if p.removesuffix(".png") in SMOKE_PICTURES], f"pictures before they were drawn: {drawn}"
+    snakemake(smoke_workdir, "--cores", "2", "pictures", "--config", "scale=smoke")
     snakemake(smoke_workdir, "--cores", "2", "site", "--config", "scale=smoke")
     return smoke_workdir / "site_html"
 
@@ -122,6 +131,35 @@ def test_site_builds_strict_from_smoke_results(site):
     results = site.parent / "results"
     expected = [p.name for p in results.glob("*.csv")] + [f"curves-{p.name}" for p in (results / "curves").glob("*.csv")]
     assert sorted(expected) and all((site / "assets/downloads" / name).is_file() for name in expected)
+
+
+@pytest.mark.slow
+def test_pictures_are_drawn_at_their_scale_and_shown_on_their_pages(site):
+    results = site.parent / "results/smoke"
+    for picture in SMOKE_PICTURES:
+        assert (results / f"{picture}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", picture
+        assert (site / f"assets/figures/{picture}.png").read_bytes() == (results / f"{picture}.png").read_bytes()
+    # The full Figure 5 and Figure 6 (MetaWorld) exist at smoke, so their "from the runs that exist" pictures
+    # are not shown beside them.
+    pages = {"index.html": ["paper_vs_ours"], "tables/table6.html": ["paper_vs_ours", "table6_curves"],
+             "tables/table2.html": ["table2_curves"], "tables/controls.html": ["controls_curves"],
+             "figures/fig5.html": ["fig5"], "figures/fig6_metaworld.html": ["fig6_metaworld"]}
+    for page, pictures in pages.items():
+        html = (site / page).read_text()
+        for picture in pictures:
+            assert f'data-picture="{picture}"' in html, (page, picture)
+        assert "fig6_metaworld_available" not in html and "fig5_available" not in html, page
+
+
+@pytest.mark.slow
+def test_pictures_never_train(site):
+    """Like the site, the pictures declare no result as an input: after a change to the training jobs
+    (here their grouping) `snakemake pictures` plans no training, and it is up to date."""
+    cwd = site.parent
+    assert "Nothing to be done" in (lambda o: o.stdout + o.stderr)(snakemake(cwd, "-n", "pictures", "--config", "scale=smoke"))
+    out = snakemake(cwd, "-n", "pictures", "--config", "scale=smoke", "group_size=1")
+    counts = job_counts(out.stdout + out.stderr)
+    assert not [rule for rule in counts if rule.startswith("train_") or rule in ("make_dataset", "curves")], counts
 
 
 @pytest.mark.slow
@@ -296,12 +334,18 @@ def test_browser_loads_every_page_and_image_and_reaches_every_artifact(site, ser
         assert SITE_NAME in browser.title, f"{page}: title {browser.title!r}"
         assert browser.find_element("css selector", "article h1").text.strip(), page
         images = browser.execute_script(
-            "return Array.from(document.images).map(i => [i.currentSrc || i.src, i.complete, i.naturalWidth]);"
+            "return Array.from(document.images).map(i => [i.currentSrc || i.src, i.complete, i.naturalWidth, i.alt]);"
         )
-        for src, complete, width in images:
+        for src, complete, width, alt in images:
             assert complete and width > 0, f"{page}: image {src} did not decode"
-        images_seen += len(images)
-    assert images_seen >= 2  # Figures 5 and 6 at least
+            if "/assets/figures/" in src:  # the pipeline's figures and pictures (not the theme's logo)
+                assert alt.strip(), f"{page}: image {src} has no alt text"
+                caption = browser.execute_script(
+                    "const i = Array.from(document.images).find(i => (i.currentSrc || i.src) === arguments[0]);"
+                    "const f = i.closest('figure'); return f ? f.innerText : '';", src)
+                assert "snakemake --cores 2" in caption, f"{page}: image {src} has no regenerate command"
+        images_seen += len([i for i in images if "/assets/figures/" in i[0]])
+    assert images_seen >= 2 + len(SMOKE_PICTURES)  # Figures 5 and 6, and the pictures
 
     # Every request of the session went to the local server (or stayed inside the page: data:, blob:).
     for url in _requested_urls(browser):
@@ -500,3 +544,77 @@ def test_table1_page_from_one_benchmark_part(tmp_path):
     assert "no paper value" in ipl
     assert '<td class="num paper">—</td>' in cells["hopper-medium-replay-v2|oracle_iql|2x256|500"]
     assert "Part of the table" in page and "table1_d4rl.csv" in page
+
+
+# ------------------------------------------------------------------------------------------------
+# The published quick results (committed under results/quick/): pictures, verdicts, states (fast, no DAG)
+
+
+@pytest.fixture(scope="module")
+def published_quick(tmp_path_factory):
+    """The site's page sources rendered from the repository's own results at the quick scale."""
+    import yaml
+
+    from ipl.site.render import render_site
+
+    repo = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    config["scale"] = "quick"
+    out = tmp_path_factory.mktemp("published") / "site"
+    render_site(repo, config, repo / "workflow/templates", out, repo / "workflow/resources/discrepancies.yaml")
+    return repo, out
+
+
+def _figures(markdown: str) -> dict[str, tuple[str, str]]:
+    """data-picture id -> (alt text, caption) of every picture on a page."""
+    found = re.findall(r'<figure class="ipl-picture" data-picture="([^"]+)">\s*<a href="[^"]+"><img src="([^"]+)" '
+                       r'alt="([^"]*)"></a>\s*<figcaption>(.*?)</figcaption>', markdown, re.S)
+    return {picture: (alt, caption) for picture, _src, alt, caption in found}
+
+
+def test_published_home_and_table6_pages_carry_their_pictures(published_quick):
+    repo, out = published_quick
+    if not (repo / "results/quick/paper_vs_ours.png").is_file():
+        pytest.skip("the quick pictures are not drawn in this checkout (snakemake pictures --config scale=quick)")
+    home = (out / "index.md").read_text()
+    pictures = _figures(home)
+    assert "paper_vs_ours" in pictures
+    alt, caption = pictures["paper_vs_ours"]
+    assert "Paper versus ours" in alt and "snakemake --cores 2 results/quick/paper_vs_ours.png --config scale=quick" in caption
+    table6 = _figures((out / "tables/table6.md").read_text())
+    assert {"paper_vs_ours", "table6_curves"} <= set(table6)
+    assert all(alt for alt, _ in table6.values())
+    for picture in ("paper_vs_ours", "table6_curves"):
+        copied = out / f"assets/figures/{picture}.png"
+        assert copied.read_bytes() == (repo / f"results/quick/{picture}.png").read_bytes()
+
+
+def test_published_verdict_counts_and_states(published_quick):
+    repo, out = published_quick
+    verdicts = pd.read_csv(repo / "results/quick/table6.csv")["verdict"].value_counts()
+    counts = f"quick: {verdicts.get('agrees', 0)} agree, {verdicts.get('inconclusive', 0)} inconclusive, " \
+             f"{verdicts.get('differs', 0)} differ"
+    home = (out / "index.md").read_text()
+    assert counts in home
+    row = home.split('<tr data-artifact="table6">')[1].split("</tr>")[0]
+    assert "quick scale" in row and "reproduced" not in row
+    # No artifact is "reproduced" at the quick scale.
+    assert not re.search(r'class="state-reproduced"', home)
+    # Every table page states the verdict rule; an empty one shows no green protocol box.
+    for page in ("tables/table6.md", "tables/table2.md"):
+        assert "How a cell's verdict is decided" in (out / page).read_text() and "Welch" in (out / page).read_text()
+    table2 = (out / "tables/table2.md").read_text()
+    if not (repo / "results/quick/table2.csv").is_file():
+        assert "follows the paper's protocol" not in table2 and "!!! success" not in table2
+
+
+def test_published_lambda_sweep_is_drawn_alone(published_quick):
+    repo, out = published_quick
+    if not (repo / "results/quick/fig6_metaworld_available.png").is_file():
+        pytest.skip("the quick pictures are not drawn in this checkout")
+    page = (out / "figures/fig6_metaworld.md").read_text()
+    pictures = _figures(page)
+    assert "fig6_metaworld_available" in pictures and "Partial" in pictures["fig6_metaworld_available"][1]
+    assert "Partial: drawn from the runs that exist" in page
+    home = (out / "index.md").read_text()
+    assert "partial" in home.split('<tr data-artifact="fig6_metaworld">')[1].split("</tr>")[0]

@@ -86,6 +86,10 @@ PICTURE_SOURCES = {
     "fig6_available": [f"curves/{e}.csv" for e in
                        ("fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps")],
 }
+from ipl.site.artifacts import PICTURES  # the site shows each picture on its artifact's page
+
+if set(PICTURE_SOURCES) != {p.id for p in PICTURES}:
+    raise ValueError("workflow/rules/figures.smk PICTURE_SOURCES and ipl.site.artifacts.PICTURES disagree")
 # The first source must exist (a table's curves; for the chart, Table 6), except for the figures,
 # which are drawn from any of theirs.
 PICTURE_NEEDS_FIRST = ("table6_curves", "table2_curves", "controls_curves")
@@ -96,6 +100,10 @@ def picture_sources(picture):
 
 
 def picture_possible(picture):
+    """Whether `pictures` draws it: its data exist, and for a figure from the runs that exist, the
+    full figure does not (the site shows the full one then)."""
+    if picture.endswith("_available") and os.path.exists(f"{OUT}/{picture.removesuffix('_available')}.png"):
+        return False
     sources = picture_sources(picture)
     if picture in PICTURE_NEEDS_FIRST:
         return f"{OUT}/{PICTURE_SOURCES[picture][0]}" in sources

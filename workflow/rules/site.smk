@@ -34,7 +34,7 @@ rule site_pages:
     input:
         results=ALWAYS,
         templates=sorted(str(p) for p in Path(SITE_TEMPLATES).iterdir()),
-        renderer="ipl/site/render.py",
+        renderer=sorted(str(p) for p in Path("ipl/site").glob("*.py")),
         paper="workflow/resources/paper_results.csv",
         discrepancies="workflow/resources/discrepancies.yaml",
         # The benchmark is shown when it has been run; building the site never runs it.

@@ -1,0 +1,121 @@
+"""The provenance page's data: package versions and machines of the runs, the external files, and
+the run and job indexes offered as downloads."""
+
+from __future__ import annotations
+
+import json
+import platform
+import shutil
+from collections import Counter
+from importlib import metadata
+from pathlib import Path
+
+import pandas as pd
+
+from .artifacts import RESULT_TABLES
+from .evidence import best_located
+
+
+def versions(statuses: list[dict]) -> dict:
+    """Package versions and machines of the training runs, and of this site build."""
+    runs = {r["run_dir"]: r for s in statuses for r in s["runs"] if r["done"]}.values()
+    version_sets = Counter(json.dumps(r["meta"].get("versions") or {}, sort_keys=True) for r in runs)
+    machines = Counter(json.dumps({"host": r["meta"].get("host"), "threads": r["meta"].get("threads"),
+                                   **(r["meta"].get("machine") or {})}, sort_keys=True) for r in runs)
+    build = {"python": platform.python_version()}
+    for name in ("ipl-repro", "snakemake", "pandas", "numpy", "scipy", "matplotlib", "seaborn", "jinja2",
+                 "mkdocs", "mkdocs-material"):
+        try:
+            build[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            build[name] = None
+    return {
+        "training": [(json.loads(v), n) for v, n in version_sets.most_common()],
+        "machines": [(json.loads(m), n) for m, n in machines.most_common()],
+        "build": build,
+        "build_machine": {"platform": platform.platform(), "processor": platform.processor() or platform.machine()},
+    }
+
+
+def write_run_index(path: Path, statuses: list[dict]) -> int:
+    rows = {}
+    for status in statuses:
+        for run in status["runs"]:
+            if not run["done"]:
+                continue
+            meta = run["meta"]
+            row = rows.setdefault(run["run_dir"], {
+                "run_dir": run["run_dir"], "artifacts": [], "task": run["task"], "method": run["method"],
+                "arch": run["arch"], "variant": meta.get("variant"), "query_size": run["query_size"],
+                "seed": run["seed"], "lam": run.get("lam"), "reward_steps": run.get("reward_steps"),
+                "steps": meta.get("steps"), "dataset": meta.get("dataset"), "dataset_seed": meta.get("dataset_seed"),
+                "dataset_sha256": meta.get("dataset_sha256"), "eval_stop_on_success": meta.get("eval_stop_on_success"),
+                "ensemble_members": meta.get("ensemble_members"), "train_seconds": meta.get("train_seconds"),
+                "eval_seconds": meta.get("eval_seconds"), "parameters_per_run": meta.get("parameters_per_run"),
+                "finished_utc": meta.get("finished_utc"), "git_revision": meta.get("git_revision"),
+                "host": meta.get("host"),
+            })
+            row["artifacts"].append(status["id"])
+    frame = pd.DataFrame(list(rows.values()))
+    if not frame.empty:
+        frame["artifacts"] = frame["artifacts"].map(" ".join)
+    frame.to_csv(path, index=False)
+    return len(frame)
+
+
+def write_job_index(path: Path, statuses: list[dict]) -> None:
+    rows = {}
+    for status in statuses:
+        for job in status["jobs"]:
+            cost = job["cost"] or {}
+            row = rows.setdefault(job["name"], {
+                "job": job["name"], "scale": status["scale"], "artifacts": [], "runs": job["runs"],
+                "benchmark": job["benchmark"], "wall_seconds": cost.get("seconds"),
+                "cpu_seconds": cost.get("cpu_seconds"), "max_rss_mb": cost.get("max_rss_mb"),
+            })
+            row["artifacts"].append(status["id"])
+    frame = pd.DataFrame(list(rows.values()),
+                         columns=["job", "scale", "artifacts", "runs", "benchmark", "wall_seconds", "cpu_seconds",
+                                  "max_rss_mb"])
+    frame["artifacts"] = frame["artifacts"].map(lambda a: " ".join(a) if isinstance(a, list) else a)
+    frame.to_csv(path, index=False)
+
+
+def external_files(statuses: list[dict]) -> list[dict]:
+    """Every external file of the benchmark artifacts once, with the artifacts that need it."""
+    files: dict[str, dict] = {}
+    for status in statuses:
+        for entry in status["data"]["files"]:
+            row = files.setdefault(entry["path"], {**entry, "artifacts": []})
+            row["artifacts"].append(status["title"])
+    return sorted(files.values(), key=lambda f: f["path"])
+
+
+
+def copy_downloads(root: Path, config: dict, statuses: list[dict], folder: Path) -> tuple[list[dict], int]:
+    """Every results CSV (at the scale its page shows), the paper's numbers, bench.json, and the run
+    and job indexes, into ``folder``; returns the rows of the Downloads table and the number of runs."""
+    downloads = []
+
+    def offer(source: Path, name: str, shown: str):
+        shutil.copy(source, folder / name)
+        downloads.append({"name": name, "source": shown, "bytes": source.stat().st_size})
+
+    # Each file at the best scale it exists at (the one its page shows, see ``artifact_scale``).
+    sources = [best_located(root, config, f"results/{name}.csv") for name in RESULT_TABLES]
+    sources += [best_located(root, config, f"results/curves/{e}.csv") for e in config["experiments"]]
+    for source in sources:
+        if source.is_file():
+            offer(source, source.name if source.parent.name != "curves" else f"curves-{source.name}",
+                  str(source.relative_to(root)))
+    offer(root / "workflow" / "resources" / "paper_results.csv", "paper_results.csv",
+          "workflow/resources/paper_results.csv")
+    bench_json = root / "results" / "bench" / "bench.json"
+    if bench_json.is_file():
+        offer(bench_json, "bench.json", "results/bench/bench.json")
+    n_runs = write_run_index(folder / "runs.csv", statuses)
+    write_job_index(folder / "jobs.csv", statuses)
+    downloads.append({"name": "runs.csv", "source": f"generated: one row per finished run ({n_runs})", "bytes": None})
+    downloads.append({"name": "jobs.csv", "source": "generated: one row per training job, with its benchmark",
+                      "bytes": None})
+    return downloads, n_runs
