@@ -244,7 +244,7 @@ def curves_meta(root: Path, experiment: str, scale: str | None = None) -> dict:
     path = root / at_scale(f"results/curves/{experiment}.csv", scale)
     if not path.is_file():
         return {}
-    columns = [c for c in ("scale", "variant") if c in pd.read_csv(path, nrows=0).columns]
+    columns = [c for c in ("scale", "variant", "data_source") if c in pd.read_csv(path, nrows=0).columns]
     if not columns:
         return {}
     frame = pd.read_csv(path, usecols=columns)

@@ -11,6 +11,7 @@ import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
 from ipl.config import ConfigError
+from ipl.data.official_metaworld import SITE_NOTE as OFFICIAL_DATA_NOTE
 from ipl.plan import scale_schedule, suite_of
 
 from .artifacts import PICTURES_OF, SUITE_LABELS, Artifact, at_scale, scale_order
@@ -159,6 +160,8 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
                 cost=artifact_cost(jobs, datasets), command=_command(artifact, scale, variant),
                 scale_info=scale_description(config, scale, artifact_suites(config, artifact))
                 if scale in config["scales"] else None)
+    if info["scale_info"] and curves.get("data_source") == "official":  # trained on the authors' v2 files
+        info["scale_info"]["summary"] += OFFICIAL_DATA_NOTE
     if table is not None and "verdict" in table:
         info["verdicts"] = dict(Counter(table["verdict"].astype(str)))
         info["verdict_counts"] = verdict_counts(table["verdict"].astype(str))
