@@ -2,6 +2,7 @@
 # speed, projected paper-scale CPU-hours, peak memory. Run it on an otherwise idle machine:
 #   snakemake --cores 2 results/bench/bench.json
 BENCH_JSON = "results/bench/bench.json"
+BENCH_SUMMARY = "results/bench/summary.json"
 
 
 rule bench:
@@ -9,6 +10,7 @@ rule bench:
         "bench/run.py",
     output:
         BENCH_JSON,
+        BENCH_SUMMARY,
     log:
         "results/logs/bench.log",
     threads: 2  # one thread measures; the other core is kept free so the numbers are not contended

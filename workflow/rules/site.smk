@@ -37,8 +37,6 @@ rule site_pages:
         renderer=sorted(str(p) for p in Path("ipl/site").glob("*.py")),
         paper="workflow/resources/paper_results.csv",
         discrepancies="workflow/resources/discrepancies.yaml",
-        # The benchmark is shown when it has been run; building the site never runs it.
-        bench=lambda wc: [BENCH_JSON] if os.path.exists(BENCH_JSON) else [],
         hparams=["ipl/configs/metaworld.yaml", "ipl/configs/d4rl.yaml", "ipl/configs/robomimic.yaml"],
         # Where the external files come from (written by the data track; read when present).
         registry=lambda wc: [EXTERNAL_REGISTRY] if os.path.exists(EXTERNAL_REGISTRY) else [],
@@ -47,6 +45,9 @@ rule site_pages:
     params:
         templates=SITE_TEMPLATES,
         results=lambda wc: fingerprint(_site_results()),  # figures.smk
+        # The benchmark is shown when it has been run, fingerprinted, not declared: as an input it made
+        # Snakemake rerun bench/run.py (minutes, on a busy machine) whenever that script changed.
+        bench=lambda wc: fingerprint([p for p in (BENCH_JSON, BENCH_SUMMARY) if os.path.exists(p)]),
         external=lambda wc: hashlib.sha256(_external_state().encode()).hexdigest(),
     log:
         "results/logs/site/pages.log",
