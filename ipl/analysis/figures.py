@@ -1,4 +1,6 @@
-"""Figures: learning curves with a mean ± 1 std band across seeds, drawn like the official plotter.
+"""Figures: learning curves with a mean ± 1 std band across seeds, drawn like the official plotter;
+and the site's pictures (a table's learning curves with a 95% t-band, the paper-versus-ours chart,
+figures drawn from the runs that exist), at the end of this module.
 
 The band comes from seaborn's ``lineplot(errorbar="sd")``, which the official plotter uses; seaborn
 takes the std of a pandas Series, i.e. ``ddof=1``. The tables use ``ddof=0`` (the official printed

@@ -433,9 +433,22 @@ def welch_interval(d: float, se_a: float, n_a: int, se_b: float, n_b: int,
 
 def compare_means(paper_mean: float, paper_std: float, ours_mean: float, ours_std: float, n_seeds: int,
                   paper_seeds: int = PAPER_SEEDS) -> Comparison:
-    """The verdict of one cell (rule: :data:`VERDICT_RULE`).
+    """The verdict of one cell, from both sides' uncertainty (the text of :data:`VERDICT_RULE`).
 
-    A missing std counts as 0 (a paper mean without a std is taken as exact).
+    Each side is a mean over seeds with its std over seeds (ddof = 0, as the paper and the
+    official plotter print it), so its standard error is std / √(n − 1): the paper's over
+    ``paper_seeds`` (5), ours over ``n_seeds``. With d = ours − paper:
+
+    * **differs** when the Welch 95% interval of d (Welch–Satterthwaite degrees of freedom)
+      excludes 0: the two means are different beyond both sides' noise;
+    * **agrees** when it does not, and |d| ≤ ``AGREE_TOLERANCE`` (10 points), and our own 95%
+      t-interval is at most ± ``MAX_HALF_WIDTH`` (15 points): close, and known well enough to say so;
+    * **inconclusive** otherwise: a gap that is large but not significant, or our interval too
+      wide to tell (three seeds with a spread of 40 points say little). One seed is inconclusive.
+
+    A missing std counts as 0 (a paper mean without a std is taken as exact). E.g. paper
+    89.8 ± 11.3 against ours 30.0 ± 42.4 over 3 seeds: d = −59.8, interval about ±125 -> not
+    significant, but far from 10 points -> inconclusive.
     """
     paper_std = 0.0 if _is_missing(paper_std) else float(paper_std)
     ours_std = 0.0 if _is_missing(ours_std) else float(ours_std)
