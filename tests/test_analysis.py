@@ -541,10 +541,15 @@ def test_partial_figure_names_what_is_missing(tmp_path):
     note = figures.missing_runs_note(df, {"fig6_lambda": 4, "fig6_reward_steps": 6},
                                      {"fig6_reward_steps": "MR reward-steps sweep"})
     # 2 λ values x 2 seeds = 4 runs: the λ sweep is complete, the reward-steps sweep absent.
-    assert note.startswith("Partial") and "MR reward-steps sweep: 0 of 6 runs" in note and "fig6_lambda" not in note
-    assert "fig6_lambda: 4 of 5 runs" in figures.missing_runs_note(df, {"fig6_lambda": 5}, {})
+    assert note.startswith("Partial") and "MR reward-steps sweep: 0 of 6 runs finished" in note and "fig6_lambda" not in note
+    assert "fig6_lambda: 4 of 5 runs finished" in figures.missing_runs_note(df, {"fig6_lambda": 5}, {})
     assert figures.missing_runs_note(df, {"fig6_lambda": 4}, {}) is None
     assert_png(figures.figure6(df, tmp_path / "fig6_partial.png", False, note=note)[0])
+    # Figure 5 from two of its cells, in the planned grid of 2 tasks x 3 query sizes (4 empty panels).
+    runs = scaling_runs(tmp_path / "scaling")
+    runs = runs[(runs["task"] == "drawer-open-v3") & (runs["query_size"] == 500)]
+    grid = (["drawer-open-v3", "assembly-v3"], [500, 1000, 2000])
+    assert_png(figures.figure5(runs, tmp_path / "fig5_partial.png", False, note="Partial", grid=grid)[0])
 
 
 def test_table6_figure(tmp_path):

@@ -188,8 +188,10 @@ def _with_plot_columns(df: pd.DataFrame, metric: str = "success_rate") -> pd.Dat
     return df
 
 
-def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf, note: str | None = None) -> tuple[Path, Path]:
-    """Panels: tasks (rows) x query sizes (columns), one line per method; one shared legend."""
+def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf, note: str | None = None,
+                grid: tuple[Sequence[str], Sequence[int]] | None = None) -> tuple[Path, Path]:
+    """Panels: tasks (rows) x query sizes (columns), one line per method; one shared legend.
+    ``grid`` (tasks, query sizes) fixes the panels, so a partial figure shows its empty ones."""
     df = _with_plot_columns(df)
     df["hue"] = _method_hue(df)
     methods = sorted(df["method"].unique(), key=_method_key)
@@ -198,6 +200,8 @@ def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf, note: str | N
 
     tasks = sorted(df["task"].unique())
     sizes = sorted(df["query_size"].unique(), key=lambda q: (pd.isna(q), q if not pd.isna(q) else 0))
+    if grid is not None:
+        tasks, sizes = list(grid[0]), list(grid[1])
     max_step = float(df["step"].max())
     with _style():
         fig, axes = plt.subplots(
@@ -241,13 +245,14 @@ def _curve_grid(df: pd.DataFrame, suptitle: str, out_png, out_pdf, note: str | N
 
 def figure5(
     df_curves: pd.DataFrame, out_png, out_pdf=None, scale: str | None = None, experiment: str = "table2",
-    note: str | None = None,
+    note: str | None = None, grid: tuple[Sequence[str], Sequence[int]] | None = None,
 ) -> tuple[Path, Path]:
     """Data-scaling learning curves (paper Fig. 5): tasks x query sizes, one line per method.
-    ``note`` (e.g. what a partial figure lacks) is printed under the title."""
+    ``note`` (e.g. what a partial figure lacks) is printed under the title; ``grid`` (tasks,
+    query sizes) draws every planned panel, empty ones included."""
     data, resolved_scale = _select(df_curves, experiment, scale)
     title = f"MetaWorld data scaling: success rate, mean ± 1 std over seeds (scale: {resolved_scale})"
-    return _curve_grid(data, title, out_png, out_pdf, note)
+    return _curve_grid(data, title, out_png, out_pdf, note, grid)
 
 
 def controls_figure(
@@ -690,8 +695,8 @@ def missing_runs_note(df_curves: pd.DataFrame, planned: dict[str, int], labels: 
         rows = df_curves[df_curves["experiment"] == experiment] if "experiment" in df_curves else df_curves.iloc[:0]
         found = len(rows.drop_duplicates(subset=[c for c in RUN_KEYS if c in rows.columns])) if len(rows) else 0
         if found < n_planned:
-            missing.append(f"{labels.get(experiment, experiment)}: {found} of {n_planned} runs")
-    return f"Partial: drawn from the runs that exist; missing {'; '.join(missing)}" if missing else None
+            missing.append(f"{labels.get(experiment, experiment)}: {found} of {n_planned} runs finished")
+    return f"Partial: drawn from the runs that exist ({'; '.join(missing)})" if missing else None
 
 
 RUN_KEYS = ("experiment", "task", "method", "arch", "query_size", "seed", "lam", "reward_steps")

@@ -1,6 +1,6 @@
-"""Snakemake script: one picture of the site (rule picture), from the result files that exist at this
-scale (params.sources): a table's learning curves, the paper-versus-ours chart, or a figure drawn
-from the runs there are, which says what it lacks."""
+"""Snakemake script: one picture of the site (rule picture), from what exists at this scale: a table's
+learning curves or the paper-versus-ours chart (from the result files, params.sources), or a figure
+drawn from the finished runs (params.records), which says what it lacks."""
 
 import json
 import sys
@@ -11,11 +11,14 @@ import pandas as pd
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake is injected)
 
 from ipl.analysis import figures
-from ipl.analysis.curves import read_long_csv
+from ipl.analysis.curves import load_curves, read_long_csv
 
 picture = snakemake.wildcards.picture  # noqa: F821
-# "curves/table6.csv" or "table6.csv" -> its path under results/<scale>/
-sources = {Path(p).relative_to(snakemake.params.folder).as_posix(): p for p in snakemake.params.sources}  # noqa: F821
+# A table's picture: "curves/table6.csv" or "table6.csv" -> its path under results/<scale>/;
+# a figure's: the curve.csv of each finished run (params.records).
+folder = Path(snakemake.params.folder)  # noqa: F821
+sources = {(Path(p).relative_to(folder).as_posix() if Path(p).is_relative_to(folder) else p): p
+           for p in snakemake.params.sources}  # noqa: F821
 scale = snakemake.params.scale  # noqa: F821
 out = snakemake.output[0]  # noqa: F821
 if not sources:
@@ -51,10 +54,11 @@ elif picture == "paper_vs_ours":
     names = [n for n in TABLE_TITLES if n in sources and not (n.startswith("table1_") and "table1.csv" in sources)]
     figures.paper_versus_ours({TABLE_TITLES[n]: table(n) for n in names}, out, scale)
 elif picture == "fig5_available":
-    frame = curves("curves/table2.csv")
-    figures.figure5(frame, out, False, note=partial_note(frame))
+    frame = load_curves(json.loads(snakemake.params.records))  # noqa: F821 (the finished runs' curve.csv)
+    spec = snakemake.config["experiments"]["table2"]  # noqa: F821 (every planned panel, empty ones too)
+    figures.figure5(frame, out, False, note=partial_note(frame), grid=(spec["tasks"], spec["query_sizes"]))
 elif picture in ("fig6_metaworld_available", "fig6_available"):
-    frame = curves(*sources)
+    frame = load_curves(json.loads(snakemake.params.records))  # noqa: F821
     figures.figure6(frame, out, False, note=partial_note(frame))
 else:
     raise ValueError(f"unknown picture {picture!r}")
