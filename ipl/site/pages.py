@@ -25,6 +25,7 @@ from .evidence import (
     read_yaml,
     run_datasets,
 )
+from .findings import load_findings
 from .format import (
     MISSING,
     fmt,
@@ -170,7 +171,7 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     rows = _cell_rows(table) if table is not None else []
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
-                download=f"{status['id']}.csv")
+                download=f"{status['id']}.csv", findings=load_findings(root, status["id"]))
 
 
 def _hyperparameter_page(pages: Pages, root: Path, status: dict) -> None:

@@ -37,6 +37,7 @@ rule site_pages:
         renderer=sorted(str(p) for p in Path("ipl/site").glob("*.py")),
         paper="workflow/resources/paper_results.csv",
         discrepancies="workflow/resources/discrepancies.yaml",
+        findings="workflow/resources/findings.yaml",  # "what we found" sections (their data: results/diagnostics/)
         hparams=["ipl/configs/metaworld.yaml", "ipl/configs/d4rl.yaml", "ipl/configs/robomimic.yaml"],
         # Where the external files come from (written by the data track; read when present).
         registry=lambda wc: [EXTERNAL_REGISTRY] if os.path.exists(EXTERNAL_REGISTRY) else [],
@@ -48,6 +49,7 @@ rule site_pages:
         # The benchmark is shown when it has been run, fingerprinted, not declared: as an input it made
         # Snakemake rerun bench/run.py (minutes, on a busy machine) whenever that script changed.
         bench=lambda wc: fingerprint([p for p in (BENCH_JSON, BENCH_SUMMARY) if os.path.exists(p)]),
+        diagnostics=lambda wc: fingerprint(sorted(str(p) for p in Path("results/diagnostics").glob("*/summary.csv"))),
         external=lambda wc: hashlib.sha256(_external_state().encode()).hexdigest(),
     log:
         "results/logs/site/pages.log",
