@@ -14,7 +14,7 @@ import pandas as pd
 from ipl.analysis.figures import counts_text
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
 
-from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, SUITE_LABELS, at_scale
+from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, PICTURES_OF, SUITE_LABELS, at_scale
 from .evidence import (
     EXTERNAL_REGISTRY,
     Evidence,
@@ -151,6 +151,16 @@ def _copy_images(root: Path, status: dict, folder: Path) -> list[dict]:
         images.append({"id": picture.id, "src": f"{FIGURE_ASSETS}/{picture.id}.png", "alt": picture.alt,
                        "command": picture.command(scale), "file": picture.path(scale),
                        "partial": picture.id.endswith("_available")})
+    for other in status.get("other_scales", []):  # e.g. the paper-scale campaign, while it is in progress
+        for picture in PICTURES_OF.get(artifact.id, []):
+            source = root / picture.path(other)
+            if not source.is_file():
+                continue
+            name = f"{picture.id}-{other}"
+            shutil.copy(source, folder / f"{name}.png")
+            images.append({"id": name, "src": f"{FIGURE_ASSETS}/{name}.png", "command": picture.command(other),
+                           "alt": f"{picture.alt} (at the {other} scale: the runs finished so far)",
+                           "file": str(source.relative_to(root)), "partial": True})
     return images
 
 

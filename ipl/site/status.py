@@ -27,14 +27,24 @@ from .evidence import (
 from .format import method_label
 
 
-def artifact_scale(root: Path, config: dict, artifact: Artifact) -> str | None:
-    """The scale whose results the artifact's page shows: the best (``scale_order``) at which any of
-    its result files or curves exists; None when there are none at any scale."""
-    for scale in scale_order(config):
-        files = [*artifact.outputs, *artifact.parts, *(f"results/curves/{e}.csv" for e in artifact.experiments)]
-        if any((root / at_scale(f, scale)).is_file() for f in files):
-            return scale
-    return None
+def scales_with_results(root: Path, config: dict, artifact: Artifact) -> list[str]:
+    """The scales (best first, ``scale_order``) at which any of the artifact's result files or curves exists."""
+    files = [*artifact.outputs, *artifact.parts, *(f"results/curves/{e}.csv" for e in artifact.experiments)]
+    return [s for s in scale_order(config) if any((root / at_scale(f, s)).is_file() for f in files)]
+
+
+def artifact_scale(root: Path, config: dict, artifact: Artifact, evidence: Evidence | None = None) -> str | None:
+    """The scale whose results the artifact's page shows: the best scale whose runs are all finished,
+    else the best at which any of its files exists (a campaign in progress at the paper's scale does
+    not hide a complete quick table; its pictures are shown beside it); None when there are none."""
+    found = scales_with_results(root, config, artifact)
+    if evidence is not None:
+        variant = config.get("variant", "paper")
+        for scale in found:
+            runs = evidence.runs(artifact.experiments, scale, variant) if scale in config["scales"] else []
+            if runs and all(r["done"] for r in runs):
+                return scale
+    return found[0] if found else None
 
 
 def scale_description(config: dict, scale: str, suites=("metaworld",)) -> dict:
@@ -116,14 +126,18 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
                     registry: dict | None = None) -> dict:
     """Every field of one status-matrix row, and the run details its page shows."""
     root = Path(root)
-    located = artifact_scale(root, config, artifact) if artifact.kind != "hyperparameters" else None
+    located = artifact_scale(root, config, artifact, evidence) if artifact.kind != "hyperparameters" else None
     info = {"artifact": artifact, "id": artifact.id, "title": artifact.title, "what": artifact.what,
             "page": artifact.page, "exists": all((root / at_scale(o, located)).is_file() for o in artifact.outputs),
             "files": [at_scale(o, located) for o in artifact.outputs],
             "scale": None, "variant": None, "runs": [], "done": 0, "planned": 0, "finished": None,
             "revisions": [], "cost": None, "datasets": [], "jobs": [], "verdicts": None, "note": None,
             "scale_info": None, "data": {"files": [], "missing": [], "resources": None}, "parts": [],
-            "verdict_counts": None, "pictures": []}
+            "verdict_counts": None, "pictures": [],
+            # Other scales with results (not smoke), shown beside the main one: e.g. the paper-scale
+            # campaign's pictures while it is in progress.
+            "other_scales": [s for s in (scales_with_results(root, config, artifact)
+                                         if artifact.kind != "hyperparameters" else []) if s not in (located, "smoke")]}
     if artifact.not_yet:
         info.update(state="not yet", reason=artifact.not_yet, command=_command(artifact, None, None))
         return info
