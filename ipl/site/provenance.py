@@ -53,7 +53,9 @@ def write_run_index(path: Path, statuses: list[dict]) -> int:
                 "ensemble_members": meta.get("ensemble_members"), "train_seconds": meta.get("train_seconds"),
                 "eval_seconds": meta.get("eval_seconds"), "parameters_per_run": meta.get("parameters_per_run"),
                 "finished_utc": meta.get("finished_utc"), "git_revision": meta.get("git_revision"),
-                "host": meta.get("host"),
+                "host": meta.get("host"), "precision": meta.get("precision", "fp32"),
+                # Anyone can check this number: retrain the run from its own config and compare (ipl/replay.py).
+                "replay": f"python -m ipl replay {run['run_dir']} --out replay/{run['run_dir'].removeprefix('results/runs/')}",
             })
             row["artifacts"].append(status["id"])
     frame = pd.DataFrame(list(rows.values()))
