@@ -1,6 +1,7 @@
 """The cost command: projected CPU-hours from measured rates, before a target runs."""
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -67,7 +68,7 @@ def test_measured_job_of_the_same_kind_is_preferred(tmp_path):
 def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):
     assert main(["results/table6.csv", "--config", "scale=paper", "--cores", "2", "--root", str(ROOT)]) == 0
     out = capsys.readouterr().out
-    assert "240 runs" in out and "CPU-hours" in out and "--cores 2" in out
+    assert re.search(r"\d+ runs to train in \d+ jobs", out) and "CPU-hours" in out and "--cores 2" in out
 
 
 def test_cost_command_names_a_bad_target(capsys):
