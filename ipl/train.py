@@ -54,8 +54,9 @@ class TrainingDivergedError(RuntimeError):
     """A loss became NaN or infinite."""
 
 
-class TrainingInterrupted(Exception):
-    """Ctrl-C (or the scheduler's SIGTERM) during training; the last checkpoint is kept."""
+class TrainingInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or the scheduler's SIGTERM) during training; the last checkpoint is kept. Still a
+    KeyboardInterrupt, so callers that stop on an interrupt keep doing so."""
 
     def __init__(self, step: int, checkpoint: Path, checkpoint_step: int | None):
         self.step, self.checkpoint, self.checkpoint_step = step, checkpoint, checkpoint_step
