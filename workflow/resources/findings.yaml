@@ -8,21 +8,23 @@ findings:
     title: "Drawer-open: the IQL side (MR, oracle IQL) starts late, not never"
     text: >-
       At 40-60k steps MR and oracle IQL (true reward) had 0% success on drawer-open at every evaluation,
-      while IPL-AWAC reached 100% by 20-50k, so we tested one hypothesis per job, changing one thing from
-      the paper's settings (paper-scale dataset, 2x64 networks, 4,000 queries, seeds 1-3, 10 evaluation
-      episodes every 5,000 steps). The table below is the measurement. (1) More steps: oracle IQL with the
-      paper's settings, trained for the paper's 200,000 steps, succeeds for the first time at 75-105k steps
-      and two of three seeds are at 100% by 120k; every earlier test stopped before that. Its Q-values are
-      still climbing at 50k (the true reward is up to 10 per step, so with γ = 0.99 Q approaches several
-      hundred), which the slowly tracking target network and expectile value have to catch up with.
-      (2) The AWR weights are not the cause: IPL-AWAC, which learns, has as many weights at the clip
-      (about 11%) and below 0.01 (about 30%) as oracle IQL; and oracle IQL with β = 0.1, where the weights
-      are nearly uniform (the same as scaling the rewards by 1/40), still has 0% at 50k. (3) We found no
-      defect: the update follows the official PreferenceIQL step (value, actor, critic; V(s′) from the
-      online value net; the same windows as IPL). So on this data IQL is slow rather than broken, and the
-      paper-scale MR runs of Table 6 (200k steps) are a fair test of MR; the 40-60k observations were
-      not. With stop-at-first-success and 50k-step jobs the cosine schedule of the actor's learning rate
-      anneals over 50k, faster than in the paper's 200k runs; the 200k row has the paper's schedule.
+      while IPL-AWAC reached 100% by 20-50k. We tested one hypothesis per job, each changing one thing
+      from the paper's settings (paper-scale dataset, 2x64 networks, 4,000 queries, seeds 1-3, 10
+      evaluation episodes every 5,000 steps, 50k steps unless the row says otherwise); the table is the
+      measurement. (1) Given the paper's 200,000 steps, oracle IQL with the paper's settings learns the
+      task: first success at 75k, 100% best and 90% at the end. Every earlier test stopped before it
+      starts. (2) At 50k nothing on the actor's side changes that: β 0.1 (nearly uniform AWR weights, the
+      same as scaling the rewards by 1/40) and no cosine learning-rate schedule both stay at 0%. In IQL the
+      Q- and value networks never see the policy, so these rows have the very same Q (305 at 50k, still
+      rising: 361 at 200k); the actor can only be as good as what that Q says at the time. (3) The AWR
+      weights are not degenerate in a way that explains it: IPL-AWAC, which learns, has as many weights
+      at the clip and below 0.01. (4) Behaviour cloning of the same windows reaches 63% by 50k, so early
+      in training IQL's advantage weighting is worse than no weighting on this data. Not isolated: β 0.1
+      is near-uniform weighting yet stays at 0% where BC does not; the two still differ in the cosine
+      schedule, which anneals over the job's 50k steps here (the 200k row has the paper's schedule). We
+      found no defect in the update, which follows the official PreferenceIQL step (value, actor, critic;
+      V(s') from the online value net; the same windows as IPL). So on this data IQL is slow, not broken,
+      and the paper-scale MR runs of Table 6 (200k steps) are a fair test of MR.
     evidence:
       file: results/diagnostics/drawer-open-iql/summary.csv
       command: python bench/diagnose_drawer_open.py
