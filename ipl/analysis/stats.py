@@ -450,8 +450,8 @@ def compare_means(paper_mean: float, paper_std: float, ours_mean: float, ours_st
     89.8 ± 11.3 against ours 30.0 ± 42.4 over 3 seeds: d = −59.8, interval about ±125 -> not
     significant, but far from 10 points -> inconclusive.
     """
-    paper_std = 0.0 if _is_missing(paper_std) else float(paper_std)
-    ours_std = 0.0 if _is_missing(ours_std) else float(ours_std)
+    paper_std = 0.0 if is_missing(paper_std) else float(paper_std)
+    ours_std = 0.0 if is_missing(ours_std) else float(ours_std)
     n = int(n_seeds)
     d = float(ours_mean) - float(paper_mean)
     se_paper, se_ours = standard_error(paper_std, paper_seeds), standard_error(ours_std, n)
@@ -470,7 +470,8 @@ def compare_means(paper_mean: float, paper_std: float, ours_mean: float, ours_st
     return Comparison(d, low, high, ours_low, ours_high, paper_low, paper_high, verdict)
 
 
-def _is_missing(value) -> bool:
+def is_missing(value) -> bool:
+    """None, pandas NA or NaN (a cell the paper or our runs do not give)."""
     if value is None or value is pd.NA:
         return True
     try:

@@ -2,24 +2,16 @@
 
 from __future__ import annotations
 
-import math
 from datetime import datetime, timezone
 
-import pandas as pd
 
 from ipl.analysis.figures import METHOD_LABELS
+from ipl.analysis.stats import is_missing  # noqa: F401 (one definition; a page filter, see pages.environment)
 
 
 MISSING = "missing"
 
 
-def is_missing(value) -> bool:
-    if value is None or value is pd.NA:
-        return True
-    try:
-        return math.isnan(float(value))
-    except (TypeError, ValueError):
-        return False
 
 
 def fmt(value, digits: int = 1) -> str:
