@@ -63,8 +63,10 @@ def git_revision(start: Path | None = None) -> str | None:
         )
         if out.returncode != 0:
             return None
+        # Only code counts: results/ holds the pipeline's own committed outputs (e.g. a regenerated
+        # dataset's benchmark file), which a run must not count as an edit of the code it ran.
         dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
+            ["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude,top)results"],
             cwd=start or Path.cwd(), capture_output=True, text=True, timeout=10,
         ).stdout.strip()
         return out.stdout.strip() + ("-dirty" if dirty else "")

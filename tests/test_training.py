@@ -189,3 +189,20 @@ def test_replay_refuses_a_different_dataset(tiny_dataset, tmp_path, capsys):
     other.write_bytes(Path(tiny_dataset).read_bytes() + b"x")
     code = main(["replay", str(tmp_path / "published"), "--out", str(tmp_path / "r"), "--dataset", str(other)])
     assert code == 2 and "SHA-256" in capsys.readouterr().err and not (tmp_path / "r").exists()
+
+
+def test_revision_is_dirty_for_code_edits_not_for_pipeline_outputs(tmp_path):
+    """A run that rewrites a committed result (e.g. a dataset's benchmark file) still ran clean code."""
+    from ipl.utils import git_revision
+
+    git = lambda *a: subprocess.run(["git", *a], cwd=tmp_path, check=True, capture_output=True)  # noqa: E731
+    git("init", "-q")
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results/bench.tsv").write_text("a\n")
+    (tmp_path / "code.py").write_text("x = 1\n")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "init")
+    (tmp_path / "results/bench.tsv").write_text("b\n")
+    assert not git_revision(tmp_path).endswith("-dirty")
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert git_revision(tmp_path).endswith("-dirty")
