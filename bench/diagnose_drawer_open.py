@@ -66,7 +66,7 @@ def run_hypothesis(out: Path, name: str, dataset: str, steps: int, eval_every: i
     configs = [build_run_config("metaworld", method, task="drawer-open-v3", dataset=dataset, seed=seed,
                                 overrides={**schedule, **{k: {**schedule.get(k, {}), **v} for k, v in overrides.items()}})
                for seed in SEEDS]
-    print(f"{name}: training {len(configs)} seeds, {steps} steps")
+    print(f"{name}: training {len(configs)} seeds, {configs[0]['schedule']['steps']} steps")
     train_runs(configs, folders, progress=False)
 
 
