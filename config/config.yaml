@@ -124,6 +124,16 @@ experiments:
       - {method: oracle_iql, arch: 3x256}
       - {method: zero_reward_iql, arch: 3x256}
     query_sizes: [500]
+  precision_check:    # not in the paper: fp32 and bf16 side by side (does bf16 change a result?)
+    hparams: metaworld
+    tasks: [drawer-open-v3, sweep-into-v3, button-press-v3]
+    runs:
+      - {method: mr_iql, arch: 2x35}
+      - {method: mr_iql, arch: 2x64}
+      - {method: ipl_awac, arch: 2x64}
+      - {method: ipl_iql, arch: 3x256}
+    query_sizes: [500]
+    precisions: [fp32, bf16]
   fig3:               # D4RL locomotion with human preferences (Figure 3, Table 1); oracle IQL = true reward
     hparams: d4rl
     tasks: [hopper-medium-replay-v2, hopper-medium-expert-v2, walker2d-medium-replay-v2, walker2d-medium-expert-v2]

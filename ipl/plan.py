@@ -260,7 +260,9 @@ def experiment_runs(config: dict, experiment: str, scale: str | None = None) -> 
         else:
             query_sizes = spec["query_sizes"]
         combos += [(task, entry, q, seed) for entry, q, seed in product(spec["runs"], query_sizes, config["scales"][scale]["seeds"])]
-    for task, entry, query_size, seed in combos:
+    # The precision check trains each run in both precisions; every other experiment uses the global one.
+    precisions = spec.get("precisions", [config.get("precision", "fp32")])
+    for (task, entry, query_size, seed), precision in product(combos, precisions):
         values = [None] if sweep is None else sweep["values"]
         for value in values:
             key = None
@@ -268,7 +270,7 @@ def experiment_runs(config: dict, experiment: str, scale: str | None = None) -> 
                 default = method_hparams(hparams, entry["method"], variant)["algo"].get(sweep["key"])
                 key, value = (None, None) if value == default else (sweep["key"], value)
             runs.append(Run(scale, task, entry["method"], entry["arch"], variant, spec["hparams"], int(query_size), int(seed),
-                            key, value, source, config.get("precision", "fp32")))
+                            key, value, source, precision))
     return runs
 
 

@@ -90,6 +90,14 @@ properties:
           minItems: 1
           description: MetaWorld only (a benchmark task's query count is its label file's)
           items: {type: integer, minimum: 1}
+        precisions:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          description: >-
+            train every run in each of these network precisions, side by side (the precision check);
+            without it, the experiment's runs use the top-level `precision`
+          items: {enum: [fp32, bf16]}
         sweep:
           type: object
           additionalProperties: false
