@@ -39,6 +39,7 @@ nav:
       - Table 2 (data scaling): tables/table2.md
       - Table 6 (parameter efficiency): tables/table6.md
       - Controls (not in the paper): tables/controls.md
+      - Precision check, fp32 vs bf16 (not in the paper): checks/precision.md
   - Figures:
       - Figure 3 (D4RL): figures/fig3.md
       - Figure 4 (RoboMimic): figures/fig4.md

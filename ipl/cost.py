@@ -39,6 +39,7 @@ TARGET_EXPERIMENTS = {
     "fig3": ["fig3"], "fig4": ["fig4"], "table1": ["fig3", "fig4"], "table1_d4rl": ["fig3"],
     "table1_robomimic": ["fig4"], "all": ["table2", "table6", "controls", "fig6_lambda", "fig6_reward_steps"],
     "benchmark_track": ["fig3", "fig4", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps"],
+    "precision_check": ["precision_check"],
 }
 
 

@@ -850,3 +850,68 @@ def test_figure6_full_with_d4rl_panels(tmp_path):
     assert matplotlib.image.imread(tmp_path / "fig6.png").shape[1] > matplotlib.image.imread(metaworld_png).shape[1]
     # D4RL panels only (no MetaWorld runs at all) also draw.
     assert_png_and_pdf(*figures.figure6(df[df["suite"] == "d4rl"], tmp_path / "fig6_d4rl.png"))
+
+
+# --------------------------------------------------------------------------------------------
+# The precision check: bf16 against fp32
+
+
+def precision_runs(tmp_path):
+    """Cells of the precision check, each seed's success flat over 3 steps, worked out by hand:
+      A drawer-open IPL-AWAC 2x64: 80 on every seed in both -> Δ 0, no spread -> agrees
+      B sweep-into MR 2x64: fp32 90, bf16 20 on every seed -> Δ −70 with no spread -> differs
+      C button-press MR 2x35: fp32 seeds 20/50/80 (mean 50, std 24.49), bf16 30/50/70 (mean 50, std 16.33):
+        Δ 0 is not significant, but bf16's interval is ± 4.303 × 16.33 / √2 = ± 49.7 > 15 -> inconclusive
+      D button-press IPL-AWAC 2x64: fp32 only -> no runs
+      E sweep-into IPL-IQL 3x256: 60 on every seed in both -> agrees
+    """
+    cells = {"A": ("drawer-open-v3", "ipl_awac", "2x64", {"fp32": [0.8] * 3, "bf16": [0.8] * 3}),
+             "B": ("sweep-into-v3", "mr_iql", "2x64", {"fp32": [0.9] * 3, "bf16": [0.2] * 3}),
+             "C": ("button-press-v3", "mr_iql", "2x35", {"fp32": [0.2, 0.5, 0.8], "bf16": [0.3, 0.5, 0.7]}),
+             "D": ("button-press-v3", "ipl_awac", "2x64", {"fp32": [0.4] * 3}),
+             "E": ("sweep-into-v3", "ipl_iql", "3x256", {"fp32": [0.6] * 3, "bf16": [0.6] * 3})}
+    records = []
+    for name, (task, method, arch, by_precision) in cells.items():
+        for precision, values in by_precision.items():
+            for seed, value in enumerate(values, start=1):
+                path = write_curve(tmp_path / name / precision / f"seed{seed}" / "curve.csv", [0, 1500, 3000], [value] * 3)
+                record = {"experiment": "precision_check", "task": task, "method": method, "arch": arch,
+                          "query_size": 500, "seed": seed, "scale": "quick", "path": str(path)}
+                if precision != "fp32":  # as ipl.plan.Run.record writes it
+                    record["precision"] = precision
+                records.append(record)
+    return curves.load_curves(records)
+
+
+def test_precision_table_compares_bf16_with_fp32_by_hand(tmp_path):
+    table = tables.precision_table(precision_runs(tmp_path)).set_index(["task", "method", "arch"])
+    a = table.loc[("drawer-open-v3", "ipl_awac", "2x64")]
+    assert (a.fp32_mean, a.bf16_mean, a["diff"]) == (pytest.approx(80.0), pytest.approx(80.0), 0.0)
+    assert a.verdict == "agrees"
+    b = table.loc[("sweep-into-v3", "mr_iql", "2x64")]
+    assert b["diff"] == pytest.approx(-70.0) and b.verdict == "differs"
+    c = table.loc[("button-press-v3", "mr_iql", "2x35")]
+    assert (c.fp32_mean, c.bf16_mean) == (pytest.approx(50.0), pytest.approx(50.0))
+    assert c.fp32_std == pytest.approx(100 * np.sqrt(0.06)) and c.bf16_std == pytest.approx(100 * np.sqrt(0.08 / 3))
+    assert c.bf16_ci_high - 50.0 == pytest.approx(4.3026527 * 100 * np.sqrt(0.08 / 3) / np.sqrt(2))
+    assert c.verdict == "inconclusive"
+    d = table.loc[("button-press-v3", "ipl_awac", "2x64")]
+    assert d.verdict == "no runs" and d.bf16_n_seeds == 0 and d.fp32_n_seeds == 3 and np.isnan(d["diff"])
+    assert set(table["scale"]) == {"quick"}
+
+
+def test_precision_verdicts_allow_bf16_only_where_every_cell_agrees(tmp_path):
+    decisions = tables.precision_verdicts(tables.precision_table(precision_runs(tmp_path)))
+    by_net = {(r.method, r.arch): r for r in decisions.itertuples()}
+    assert by_net[("ipl_iql", "3x256")].bf16_default
+    # IPL-AWAC agrees on drawer-open but has no bf16 runs on button-press: not yet.
+    assert not by_net[("ipl_awac", "2x64")].bf16_default and by_net[("ipl_awac", "2x64")].agrees == 1
+    assert not by_net[("mr_iql", "2x64")].bf16_default and by_net[("mr_iql", "2x64")].differs == 1
+    assert not by_net[("mr_iql", "2x35")].bf16_default
+
+
+def test_precision_curves_picture(tmp_path):
+    from ipl.analysis import figures
+
+    out = figures.precision_curves(precision_runs(tmp_path), tmp_path / "precision_curves.png")
+    assert matplotlib.image.imread(out).shape[0] > 100

@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pytest
 
 from ipl.config import ConfigError, build_run_config, load_hparams, method_hparams, parse_overrides
@@ -74,3 +76,21 @@ def test_benchmark_config_without_its_label_file_names_the_key():
         build_run_config("robomimic", "ipl_iql", **RUN)
     with pytest.raises(ConfigError, match="'env' is a required property"):
         build_run_config("d4rl", "ipl_iql", overrides={"preferences": "labels.npz"}, **RUN)
+
+
+def test_precision_check_plans_each_run_in_both_precisions():
+    import yaml
+
+    from ipl.plan import experiment_runs, plan_jobs
+
+    config = yaml.safe_load(Path("config/config.yaml").read_text())
+    config["scale"] = "quick"
+    runs = experiment_runs(config, "precision_check")
+    by_precision = {p: [r for r in runs if r.precision == p] for p in ("fp32", "bf16")}
+    assert len(by_precision["fp32"]) == len(by_precision["bf16"]) == 3 * 4 * 3  # tasks x networks x seeds
+    assert all("/paper-bf16/" in r.run_dir for r in by_precision["bf16"])
+    # The fp32 runs of the Table 6 methods are Table 6's own runs: nothing is trained twice.
+    table6 = {r.run_dir for r in experiment_runs(config, "table6")}
+    assert {r.run_dir for r in by_precision["fp32"] if r.method != "ipl_iql"} <= table6
+    jobs = [j for j in plan_jobs(config) if any(r.precision == "bf16" for r in j.runs)]
+    assert jobs and all({r.precision for r in j.runs} == {"bf16"} for j in jobs)

@@ -543,19 +543,29 @@ def _column_label(method: str, arch: str) -> str:
     return f"{METHOD_LABELS.get(method, method)} {arch}"
 
 
+PRECISION_PALETTE = {"fp32": "#1f4e9c", "bf16": "#d9730d"}
+
+
 def learning_curve_grid(df_curves: pd.DataFrame, out_png, *, experiment: str, title: str,
                         paper: pd.DataFrame | None = None, scale: str | None = None,
-                        note: str | None = None) -> Path:
+                        note: str | None = None, hue: str = "query_size") -> Path:
     """Learning curves of one table: tasks (rows) x method and network (columns), the number of
-    preference queries as hue; the line is the mean over seeds, the band its 95% t-interval (the
-    interval the verdict uses). ``paper`` (the table's rows with ``paper_mean`` / ``paper_std``) is
-    marked per query size: a dotted line and a diamond with ± std at the right edge."""
+    preference queries (or, with ``hue="precision"``, the network precision) as hue; the line is the
+    mean over seeds, the band its 95% t-interval (the interval the verdict uses). ``paper`` (the
+    table's rows with ``paper_mean`` / ``paper_std``) is marked per query size: a dotted line and a
+    diamond with ± std at the right edge."""
     data, resolved_scale = _select(df_curves, experiment, scale)
     df = _with_plot_columns(data)
-    df["hue"] = df["query_size"].map(_size_label)
-    sizes = sorted(df["query_size"].dropna().unique())
-    hue_order = [_size_label(q) for q in sizes] + (["no queries"] if df["query_size"].isna().any() else [])
-    palette = dict(zip(hue_order, sns.color_palette("viridis", n_colors=max(len(hue_order), 1))))
+    if hue == "precision":
+        # Curves record a precision only when it is not fp32 (ipl.plan.Run.record).
+        df["hue"] = df["precision"].fillna("fp32").astype(str) if "precision" in df else "fp32"
+        hue_order = [p for p in PRECISION_PALETTE if p in set(df["hue"])]
+        palette = dict(PRECISION_PALETTE)
+    else:
+        df["hue"] = df["query_size"].map(_size_label)
+        sizes = sorted(df["query_size"].dropna().unique())
+        hue_order = [_size_label(q) for q in sizes] + (["no queries"] if df["query_size"].isna().any() else [])
+        palette = dict(zip(hue_order, sns.color_palette("viridis", n_colors=max(len(hue_order), 1))))
     tasks = list(dict.fromkeys(sorted(df["task"].unique())))
     columns = sorted(dict.fromkeys(zip(df["method"], df["arch"])), key=lambda c: (_method_key(c[0]), c[1]))
     max_step = float(df["step"].max())
@@ -606,6 +616,12 @@ def table2_curves(df_curves: pd.DataFrame, table: pd.DataFrame | None, out_png, 
     """Table 2's learning curves (the paper's Table 2 numbers are not available: no marks then)."""
     return learning_curve_grid(df_curves, out_png, experiment="table2", paper=table, scale=scale,
                                title="Table 2, data scaling: success rate over training")
+
+
+def precision_curves(df_curves: pd.DataFrame, out_png, scale: str | None = None) -> Path:
+    """The precision check's curves: fp32 and bf16 overlaid per task, method and network."""
+    return learning_curve_grid(df_curves, out_png, experiment="precision_check", scale=scale, hue="precision",
+                               title="Precision check: fp32 and bf16 runs of the same seeds, 500 queries")
 
 
 def controls_curves(df_curves: pd.DataFrame, out_png, scale: str | None = None) -> Path:

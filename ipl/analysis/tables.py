@@ -491,3 +491,69 @@ def _attach_attrs(table: pd.DataFrame, hparams: Mapping) -> None:
     extra = {k: v for k, v in hparams.items() if k not in _CONFIG_META_KEYS}
     if extra:
         table.attrs["extra"] = extra
+
+
+# --------------------------------------------------------------------------------------------
+# The precision check: bf16 against fp32, cell by cell (not a paper artifact)
+
+PRECISION_EXPERIMENT = "precision_check"
+PRECISION_RULE = (
+    "Each cell compares the two precisions' runs of the same task, method, network, query size and seeds "
+    "with the statistic of the paper's tables (the best seed-mean success over the curve, with the seed std "
+    "at that step), by the same Welch rule as paper versus ours, fp32 taking the paper's place: *differs* when "
+    "the 95% interval of bf16 − fp32 excludes 0; *agrees* when it does not, the gap is at most "
+    "{tolerance:g} points and bf16's own 95% interval is at most ±{half:g}; *inconclusive* otherwise."
+)
+
+
+def precision_table(
+    df_curves: pd.DataFrame,
+    scale: str | None = None,
+    experiment: str = PRECISION_EXPERIMENT,
+    n_resamples: int = DEFAULT_N_RESAMPLES,
+    seed: int = DEFAULT_BOOTSTRAP_SEED,
+) -> pd.DataFrame:
+    """One row per cell: fp32 and bf16 side by side (``fp32_*``, ``bf16_*``: seeds, max-over-curve
+    mean and std, its step, the mean's 95% t-interval), bf16 − fp32 with its Welch interval, and the
+    verdict of :func:`ipl.analysis.stats.compare_means` with fp32 as the reference. A cell that has
+    only one precision's runs gets verdict "no runs" and NaN comparison columns."""
+    data, resolved_scale = _select(df_curves, experiment, scale)
+    data = data.copy()
+    # Curves record a precision only when it is not fp32 (ipl.plan.Run.record).
+    data["precision"] = data["precision"].fillna("fp32").astype(str) if "precision" in data else "fp32"
+    sides = {}
+    for precision in ("fp32", "bf16"):
+        stats = _statistics(data[data["precision"] == precision], CELL_KEYS, resolved_scale, n_resamples, seed)
+        stats = stats[CELL_KEYS + ["n_seeds", "paper_stat_mean", "paper_stat_std", "paper_stat_step"]]
+        sides[precision] = stats.rename(columns={"n_seeds": f"{precision}_n_seeds", "paper_stat_mean": f"{precision}_mean",
+                                                 "paper_stat_std": f"{precision}_std", "paper_stat_step": f"{precision}_step"})
+    merged = sides["fp32"].merge(sides["bf16"], on=CELL_KEYS, how="outer").sort_values(CELL_KEYS, kind="stable")
+    rows = []
+    for record in merged.to_dict("records"):
+        if _missing(record["fp32_mean"]) or _missing(record["bf16_mean"]):
+            rows.append({"fp32_ci_low": math.nan, "fp32_ci_high": math.nan, "bf16_ci_low": math.nan,
+                         "bf16_ci_high": math.nan, "diff": math.nan, "diff_ci_low": math.nan,
+                         "diff_ci_high": math.nan, "verdict": NO_RUNS})
+            continue
+        c = compare_means(record["fp32_mean"], record["fp32_std"], record["bf16_mean"], record["bf16_std"],
+                          int(record["bf16_n_seeds"]), paper_seeds=int(record["fp32_n_seeds"]))
+        rows.append({"fp32_ci_low": c.paper_low, "fp32_ci_high": c.paper_high, "bf16_ci_low": c.ours_low,
+                     "bf16_ci_high": c.ours_high, "diff": c.diff, "diff_ci_low": c.diff_low,
+                     "diff_ci_high": c.diff_high, "verdict": c.verdict})
+    table = pd.concat([merged.reset_index(drop=True), pd.DataFrame(rows)], axis=1)
+    table.insert(len(CELL_KEYS), "scale", resolved_scale)
+    for column in ("fp32_n_seeds", "bf16_n_seeds"):
+        table[column] = table[column].fillna(0).astype("Int64")
+    return table
+
+
+def precision_verdicts(table: pd.DataFrame) -> pd.DataFrame:
+    """Per method and network: the verdicts of its cells and whether bf16 may be its default, which
+    the precision check allows only where every task's cell agrees."""
+    rows = []
+    for (method, arch), cells in table.groupby(["method", "arch"], sort=False):
+        verdicts = cells["verdict"].astype(str).tolist()
+        rows.append({"method": method, "arch": arch, "cells": len(verdicts),
+                     **{v: verdicts.count(v) for v in (AGREES, INCONCLUSIVE, DIFFERS, NO_RUNS)},
+                     "bf16_default": bool(verdicts) and all(v == AGREES for v in verdicts)})
+    return pd.DataFrame(rows)

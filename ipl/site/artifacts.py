@@ -66,13 +66,15 @@ ARTIFACTS = (
              FIG6_METAWORLD),
     Artifact("controls", "Controls", "Oracle-reward and zero-reward IQL (not a paper artifact)", "table",
              "tables/controls.md", ("results/controls.csv",), ("controls",), in_paper=False),
+    Artifact("precision", "Precision check", "fp32 against bf16 on the same seeds (not a paper artifact)", "check",
+             "checks/precision.md", ("results/precision_check.csv",), ("precision_check",), in_paper=False),
 )
 
 ARTIFACT_BY_ID = {a.id: a for a in ARTIFACTS}
 
 # Every result file the site reads (none is a declared input of the site rule; see site.smk).
 RESULT_TABLES = ("table1", "table1_d4rl", "table1_robomimic", "table2", "table4", "table5", "table6", "controls",
-                 "fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps")
+                 "precision_check", "fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps")
 
 FIGURES = tuple(a.id for a in ARTIFACTS if a.kind == "figure")
 
@@ -143,6 +145,9 @@ PICTURES = (
             "seeds is a dotted line and a diamond at the right edge of each panel"),
     Picture("table2_curves", "table2", f"Table 2 learning curves: {_CURVES_ALT}"),
     Picture("controls_curves", "controls", f"Learning curves of the controls: {_CURVES_ALT}"),
+    Picture("precision_curves", "precision", "Precision check: success rate over gradient steps per task (rows) "
+            "and method and network (columns), fp32 (blue) and bf16 (orange) runs of the same seeds overlaid: the "
+            "mean over seeds with its 95% t-interval as a band"),
     Picture("fig5_available", "fig5", "Figure 5 from the runs that exist: success rate over gradient steps per "
             "task and number of queries, one line per method; the title says which runs are missing"),
     Picture("fig6_metaworld_available", "fig6_metaworld", "Figure 6's MetaWorld panels from the runs that exist: "

@@ -11,7 +11,8 @@ from pathlib import Path
 import jinja2
 import pandas as pd
 
-from ipl.analysis.figures import counts_text
+from ipl.analysis.figures import counts_text, verdict_counts
+from ipl.analysis.tables import PRECISION_RULE, precision_verdicts
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
 
 from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, PICTURES_OF, SUITE_LABELS, at_scale
@@ -100,6 +101,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
         _table_page(pages, root, by_id[table_id])
     for table_id in ("table4", "table5"):
         _hyperparameter_page(pages, root, by_id[table_id])
+    _precision_page(pages, root, by_id["precision"])
     _table1_page(pages, root, by_id["table1"], discrepancies)
     for fig in FIGURES:
         _figure_page(pages, root, by_id[fig], discrepancies)
@@ -182,6 +184,23 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
                 download=f"{status['id']}.csv", findings=load_findings(root, status["id"]))
+
+
+def _precision_page(pages: Pages, root: Path, status: dict) -> None:
+    """The precision check: results/<scale>/precision_check.csv, fp32 beside bf16, per method the
+    decision it supports, and bf16's measured speed (results/bench/bench.json)."""
+    table = read_table(root, "precision_check", status["scale"])
+    rows = _cell_rows(table) if table is not None else []
+    decisions = precision_verdicts(table).to_dict("records") if table is not None and len(table) else []
+    speed = {(u["method"], u["arch"]): u for u in (read_json(root / "results" / "bench" / "bench.json") or {}).get("updates", [])}
+    for decision in decisions:
+        bench = speed.get((decision["method"], decision["arch"]), {})
+        decision["bf16_speedup"] = bench.get("bf16_speedup_vs_fp32_ensemble")
+        decision["method_label"] = method_label(str(decision["method"]))
+    pages.write(status["page"], "precision.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
+                decisions=decisions, protocol=run_protocol(status["runs"]), download="precision_check.csv",
+                rule=PRECISION_RULE.format(tolerance=AGREE_TOLERANCE, half=MAX_HALF_WIDTH),
+                verdict_counts=verdict_counts(table["verdict"].astype(str)) if table is not None else {})
 
 
 def _hyperparameter_page(pages: Pages, root: Path, status: dict) -> None:

@@ -176,7 +176,7 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
                 if scale in config["scales"] else None)
     if info["scale_info"] and curves.get("data_source") == "official":  # trained on the authors' v2 files
         info["scale_info"]["summary"] += OFFICIAL_DATA_NOTE
-    if table is not None and "verdict" in table:
+    if table is not None and "verdict" in table and artifact.in_paper:  # the precision check's verdicts are not the paper's
         info["verdicts"] = dict(Counter(table["verdict"].astype(str)))
         info["verdict_counts"] = verdict_counts(table["verdict"].astype(str))
     info["pictures"] = [p for p in PICTURES_OF.get(artifact.id, []) if (root / p.path(scale)).is_file()]

@@ -91,6 +91,21 @@ rule controls_table:
         "../scripts/make_table.py"
 
 
+# fp32 against bf16 (issue: the paper's protocol on 2 cores); not a paper artifact. Its training jobs:
+#   snakemake --cores 2 results/quick/precision_check.csv --config scale=quick group_size=3
+rule precision_table:
+    input:
+        curves=f"{OUT}/curves/precision_check.csv",
+    output:
+        f"{OUT}/precision_check.csv",
+    params:
+        table="precision_check",
+    log:
+        f"results/logs/{SCALE}/aggregate/precision_check.log",
+    script:
+        "../scripts/make_table.py"
+
+
 rule ablation_table:
     input:
         curves=f"{OUT}/curves/fig6_{{param}}.csv",

@@ -2,7 +2,7 @@
 # of the configured scale's own files under results/<scale>/. They are not committed (.gitignore):
 # the published results are the per-scale folders, which a run at another scale never touches.
 
-CURRENT_SCALE_NAMES = r"(table[126]|table1_(d4rl|robomimic)|controls|fig6_[a-z0-9_]+)\.csv|fig[0-9a-z_]+\.(png|pdf)"
+CURRENT_SCALE_NAMES = r"(table[126]|table1_(d4rl|robomimic)|controls|precision_check|fig6_[a-z0-9_]+)\.csv|fig[0-9a-z_]+\.(png|pdf)"
 
 
 rule current_scale:

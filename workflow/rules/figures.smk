@@ -81,6 +81,7 @@ PICTURE_SOURCES = {
     "table6_curves": ["curves/table6.csv", "table6.csv"],
     "table2_curves": ["curves/table2.csv", "table2.csv"],
     "controls_curves": ["curves/controls.csv"],
+    "precision_curves": ["curves/precision_check.csv"],
     "paper_vs_ours": ["table6.csv", "table2.csv", "table1.csv", "table1_d4rl.csv", "table1_robomimic.csv"],
 }
 # ... or, for a figure drawn from the runs that exist, the experiments whose finished runs it reads
@@ -96,7 +97,7 @@ from ipl.site.artifacts import PICTURES  # the site shows each picture on its ar
 if set(PICTURE_NAMES) != {p.id for p in PICTURES}:
     raise ValueError("workflow/rules/figures.smk pictures and ipl.site.artifacts.PICTURES disagree")
 # A table's curves must exist for its picture; the chart needs Table 6.
-PICTURE_NEEDS_FIRST = ("table6_curves", "table2_curves", "controls_curves", "paper_vs_ours")
+PICTURE_NEEDS_FIRST = ("table6_curves", "table2_curves", "controls_curves", "precision_curves", "paper_vs_ours")
 
 
 @functools.lru_cache(maxsize=None)

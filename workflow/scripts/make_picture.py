@@ -47,6 +47,8 @@ if picture == "table6_curves":
     figures.table6_curves(curves("curves/table6.csv"), table("table6.csv"), out)
 elif picture == "table2_curves":
     figures.table2_curves(curves("curves/table2.csv"), table("table2.csv"), out)
+elif picture == "precision_curves":
+    figures.precision_curves(curves("curves/precision_check.csv"), out)
 elif picture == "controls_curves":
     figures.controls_curves(curves("curves/controls.csv"), out)
 elif picture == "paper_vs_ours":

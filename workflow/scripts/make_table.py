@@ -30,6 +30,8 @@ elif kind in ("table1", "table1_d4rl", "table1_robomimic"):
                           benchmark_of={task: spec["suite"] for task, spec in datasets.items()})
 elif kind == "controls":
     table = tables.controls_table(curves)
+elif kind == "precision_check":
+    table = tables.precision_table(curves)
 elif kind in ABLATIONS:
     param, experiment = ABLATIONS[kind]
     table = tables.ablation_table(curves, param, experiment=experiment)
