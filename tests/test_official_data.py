@@ -306,4 +306,9 @@ def test_table6_smoke_dag_on_test_made_release_files(tmp_path):
 
     # The site's pages render from these runs (never training); their curves say which data they had.
     snakemake(cwd, "--cores", "1", "site_pages", *settings)
-    assert "Table 6" in (cwd / "site" / "tables" / "table6.md").read_text()
+    page = (cwd / "site" / "tables" / "table6.md").read_text()
+    assert "Table 6" in page
+    # Beside the regenerated data, which this folder lacks: every trained cell is missing on that side.
+    section = page.split("beside the authors' released files (v2)")[1]
+    assert len(re.findall(r"<tr data-source-cell=", section)) == len(trained)
+    assert section.count("no regenerated runs</span></td>") == len(trained)

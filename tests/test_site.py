@@ -547,6 +547,135 @@ def test_table1_page_from_one_benchmark_part(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------------
+# Regenerated data beside the authors' released files (fast, no DAG)
+
+NAN = float("nan")
+# Student t quantiles for the hand-worked intervals below: t(0.975, 4) and t(0.975, 8).
+T4, T8 = 2.776445, 2.306004
+
+
+def _source_table(cells) -> pd.DataFrame:
+    """A Table 6 CSV as the pipeline writes it, from (task, method, arch, queries, seeds, mean, std) cells."""
+    from ipl.analysis.stats import CELL_STAT_COLUMNS
+
+    table = pd.DataFrame([{"task": t, "method": m, "arch": a, "query_size": q, "scale": "smoke", "n_seeds": n,
+                           "paper_stat_mean": mean, "paper_stat_std": std, "paper_mean": 70.0, "paper_std": 5.0,
+                           "paper_source": "test", "verdict": "inconclusive"} for t, m, a, q, n, mean, std in cells])
+    for column in (*CELL_STAT_COLUMNS, "diff"):
+        if column not in table:
+            table[column] = NAN
+    return table
+
+
+# Hand-worked, 5 seeds each side (standard error std / √4): 80 ± 4 vs 82 ± 4 -> d = 2, Welch df 8,
+# 95% interval 2 ± T8·√8 = [−4.52, 8.52] holds 0, |d| ≤ 10, each side ±T4·2 = ±5.55 -> the same.
+# 90 ± 2 vs 20 ± 2 -> d = −70, interval −70 ± T8·√2 = [−73.26, −66.74] excludes 0 -> differs.
+SAME_CELL = ("button-press-v3", "ipl_awac", "2x64", 500)
+DIFFERS_CELL = ("button-press-v3", "mr_iql", "2x64", 500)
+ONLY_REGENERATED = ("button-press-v3", "mr_iql", "2x35", 500)
+ONLY_OFFICIAL = ("drawer-open-v3", "mr_iql", "2x35", 500)
+REGENERATED = [(*SAME_CELL, 5, 80.0, 4.0), (*DIFFERS_CELL, 5, 90.0, 2.0), (*ONLY_REGENERATED, 3, 10.0, 1.0)]
+OFFICIAL = [(*SAME_CELL, 5, 82.0, 4.0), (*DIFFERS_CELL, 5, 20.0, 2.0), (*ONLY_REGENERATED, 0, NAN, NAN),
+            (*ONLY_OFFICIAL, 5, 40.0, 2.0)]
+
+
+def test_side_by_side_rows_compare_the_cells_in_both_sources_and_list_the_others_as_missing():
+    from ipl.site.data_sources import NO_OFFICIAL, NO_REGENERATED, SAME, side_by_side_rows
+
+    regenerated = _source_table(REGENERATED + [("sweep-into-v3", "mr_iql", "2x35", 500, 3, 50.0, 40.0),
+                                               ("sweep-into-v3", "mr_iql", "2x35", 1000, 1, 60.0, 0.0)])
+    official = _source_table(OFFICIAL + [("sweep-into-v3", "mr_iql", "2x35", 500, 3, 55.0, 40.0),
+                                         ("sweep-into-v3", "mr_iql", "2x35", 1000, 5, 62.0, 2.0)])
+    official["query_size"] = official["query_size"].astype(float)  # as a CSV with a missing value reads
+    rows = {tuple(r[k] for k in ("task", "method", "arch", "query_size")): r
+            for r in side_by_side_rows(regenerated, official)}
+    assert list(rows) == [SAME_CELL, DIFFERS_CELL, ONLY_REGENERATED, ("sweep-into-v3", "mr_iql", "2x35", 500),
+                          ("sweep-into-v3", "mr_iql", "2x35", 1000), ONLY_OFFICIAL]
+
+    same = rows[SAME_CELL]
+    assert same["comparison"] == SAME and same["diff"] == pytest.approx(2.0)
+    assert (same["diff_ci_low"], same["diff_ci_high"]) == pytest.approx((2 - T8 * 8**0.5, 2 + T8 * 8**0.5), abs=1e-4)
+    assert (same["regenerated"]["low"], same["regenerated"]["high"]) == pytest.approx((80 - 2 * T4, 80 + 2 * T4), abs=1e-4)
+    assert (same["official"]["low"], same["official"]["high"]) == pytest.approx((82 - 2 * T4, 82 + 2 * T4), abs=1e-4)
+    assert (same["paper_mean"], same["paper_std"]) == (70.0, 5.0)
+
+    differs = rows[DIFFERS_CELL]
+    assert differs["comparison"] == "differs" and differs["diff"] == pytest.approx(-70.0)
+    assert (differs["diff_ci_low"], differs["diff_ci_high"]) == pytest.approx((-70 - T8 * 2**0.5, -70 + T8 * 2**0.5), abs=1e-4)
+
+    # 3 seeds spread by 40 points: a 5-point gap says nothing either way.
+    assert rows[("sweep-into-v3", "mr_iql", "2x35", 500)]["comparison"] == "inconclusive"
+    # One regenerated seed has no interval: not "the same", even beside a tight official-data cell.
+    one_seed = rows[("sweep-into-v3", "mr_iql", "2x35", 1000)]
+    assert one_seed["comparison"] == "inconclusive" and one_seed["regenerated"]["low"] is None
+
+    # A cell with runs in one source only: the other side is missing, nothing is compared or guessed.
+    alone = rows[ONLY_REGENERATED]
+    assert alone["comparison"] == NO_OFFICIAL and alone["official"] is None and alone["diff"] is None
+    assert alone["regenerated"]["mean"] == 10.0 and alone["regenerated"]["n_seeds"] == 3
+    released = rows[ONLY_OFFICIAL]
+    assert released["comparison"] == NO_REGENERATED and released["regenerated"] is None
+    assert released["official"]["mean"] == 40.0
+
+
+def test_table6_page_shows_both_data_sources_side_by_side_only_with_an_official_data_table(tmp_path):
+    resources = tmp_path / "resources"
+    resources.mkdir()
+    (tmp_path / "results/smoke").mkdir(parents=True)
+    _source_table(REGENERATED).to_csv(tmp_path / "results/smoke/table6.csv", index=False)
+    heading = "## Regenerated data (MetaWorld v3) beside the authors' released files (v2)"
+
+    _benchmark_site(tmp_path, resources)
+    page = (tmp_path / "site/tables/table6.md").read_text()
+    assert "data-cell=" in page and heading not in page and "data-source-cell" not in page
+
+    (tmp_path / "results/smoke/official-data").mkdir()
+    _source_table(OFFICIAL).to_csv(tmp_path / "results/smoke/official-data/table6.csv", index=False)
+    _benchmark_site(tmp_path, resources)
+    page = (tmp_path / "site/tables/table6.md").read_text()
+    assert heading in page
+    section = page.split(heading)[1]
+    cells = {cell: dict(re.findall(r'<td class="([^"]+)">(.*?)</td>', row))
+             for cell, row in re.findall(r'<tr data-source-cell="([^"]+)">(.*?)</tr>', section, re.S)}
+    assert list(cells) == ["|".join(map(str, c)) for c in (SAME_CELL, DIFFERS_CELL, ONLY_REGENERATED, ONLY_OFFICIAL)]
+    small = '<span class="ipl-small">'
+    same = cells["button-press-v3|ipl_awac|2x64|500"]
+    assert same["num regenerated"] == f"80.0 {small}[74.4, 85.6]</span> {small}5 seeds</span>"
+    assert same["num official"] == f"82.0 {small}[76.4, 87.6]</span> {small}5 seeds</span>"
+    assert same["num paper"] == "70.0 ± 5.0"
+    assert same["comparison"] == '<span class="verdict-same-within-seed-noise">same within seed noise</span>'
+    differs = cells["button-press-v3|mr_iql|2x64|500"]
+    assert differs["comparison"] == '<span class="verdict-differs">differs</span>'
+    assert differs["num official"] == f"20.0 {small}[17.2, 22.8]</span> {small}5 seeds</span>"
+    assert differs["num"] == f"-70.0 {small}[-73.3, -66.7]</span>"  # official − regenerated, Welch interval
+    # Cells in one source only: the site's missing marker on the other side.
+    missing = '<span class="missing">missing</span>'
+    assert cells["button-press-v3|mr_iql|2x35|500"]["num official"] == missing
+    assert "no official-data runs" in cells["button-press-v3|mr_iql|2x35|500"]["comparison"]
+    assert cells["drawer-open-v3|mr_iql|2x35|500"]["num regenerated"] == missing
+    assert "no regenerated runs" in cells["drawer-open-v3|mr_iql|2x35|500"]["comparison"]
+    # What the two sources are, how they are compared, and how to make the released-files table.
+    assert "MetaWorld v2" in section and "MetaWorld v3 environments either way" in section
+    assert "How the two data sources are compared" in section and "Welch" in section
+    assert "snakemake --cores 2 results/table6.csv --config scale=smoke data_source=official" in section
+    assert "python -m ipl fetch --allow-unpinned metaworld_official/{button-press,drawer-open,sweep-into,plate-slide}" \
+           "-v2_10000.npz" in section
+    assert f"{resources}/metaworld_official/<task>-v2_10000.npz" in section
+    # Table 2 has no official-data table: no such section.
+    assert heading not in (tmp_path / "site/tables/table2.md").read_text()
+
+    # Only the released-files table (as after `--config data_source=official` alone): every cell is
+    # missing on the regenerated side.
+    (tmp_path / "results/smoke/table6.csv").unlink()
+    _benchmark_site(tmp_path, resources)
+    section = (tmp_path / "site/tables/table6.md").read_text().split(heading)[1]
+    assert "(not made yet: every cell is missing on that side)" in section
+    assert re.findall(r'<tr data-source-cell="([^"]+)">', section) == [
+        "|".join(map(str, c)) for c in (SAME_CELL, DIFFERS_CELL, ONLY_OFFICIAL)]
+    assert section.count(f'<td class="num regenerated">{missing}</td>') == 3
+
+
+# ------------------------------------------------------------------------------------------------
 # The published quick results (committed under results/quick/): pictures, verdicts, states (fast, no DAG)
 
 

@@ -16,6 +16,7 @@ from ipl.analysis.tables import PRECISION_RULE, precision_verdicts
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
 
 from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, PICTURES_OF, SUITE_LABELS, at_scale
+from .data_sources import data_source_section
 from .evidence import (
     EXTERNAL_REGISTRY,
     Evidence,
@@ -181,9 +182,13 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     """Table 6, Table 2, controls: results/<scale>/<id>.csv, cell by cell, grouped by task."""
     table = read_table(root, status["id"], status["scale"])
     rows = _cell_rows(table) if table is not None else []
+    # Table 6 and Table 2 also trained on the authors' released files: both sources side by side.
+    data_sources = data_source_section(root, pages.common["config"], status["id"], status["scale"],
+                                       status["artifact"].experiments)
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
-                download=f"{status['id']}.csv", findings=load_findings(root, status["id"]))
+                download=f"{status['id']}.csv", findings=load_findings(root, status["id"]),
+                data_sources=data_sources)
 
 
 def _precision_page(pages: Pages, root: Path, status: dict) -> None:

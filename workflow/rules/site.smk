@@ -4,6 +4,7 @@ import hashlib
 import os
 from pathlib import Path
 
+from ipl.site.data_sources import official_data_files
 from ipl.site.render import ARTIFACTS, EXTERNAL_REGISTRY, missing_data, result_files
 
 SITE_TEMPLATES = "workflow/templates"
@@ -27,7 +28,8 @@ def _site_results():
     params or code changed since the result was made (e.g. after a code update), which means
     retraining. The pages read the files and the site rule fingerprints their contents, so it
     rebuilds when a result changes and never trains. A missing file's page says "not yet"."""
-    return [p for p in result_files(config) if p not in ALWAYS and os.path.exists(p)]
+    files = result_files(config) + official_data_files(config)  # the Table 6 / 2 pages show both data sources
+    return [p for p in files if p not in ALWAYS and os.path.exists(p)]
 
 
 rule site_pages:
