@@ -18,7 +18,7 @@ scales:
     eval_episodes: 20
     max_episode_steps: 500
     stop_on_success: true   # ends an episode at its first success: the success rate (the paper's metric) is unchanged, returns are not
-    group_size: 1     # runs per training process (1 = one job per run; >1 trains them as one ensemble)
+    group_size: 5     # runs per training process, trained as one batched ensemble (1 = one job per run): the 5 seeds of a cell, 2.3-3x cheaper than alone
     data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
     suites:           # the D4RL / RoboMimic protocol (Appendix B): replaces the MetaWorld schedule above
       d4rl: {steps: 1000000, eval_every: 5000, eval_episodes: 10, max_episode_steps: 1000}
@@ -161,4 +161,4 @@ experiments:
 
 resources:            # per training job, for local scheduling and the SLURM profile
   mem_mb: 2000
-  runtime_minutes: {paper: 240, quick: 90, smoke: 10}
+  runtime_minutes: {paper: 240, quick: 90, smoke: 10}  # the least a job gets; a job projected longer gets 1.5x its projection

@@ -51,14 +51,29 @@ def expected_runs(experiment: str, scale: str) -> int:
 
 
 @pytest.mark.parametrize("target, experiment", [("results/table6.csv", "table6"), ("results/table2.csv", "table2")])
-def test_paper_scale_dry_run_counts_one_training_job_per_run(tmp_path, target, experiment):
+def test_paper_scale_dry_run_counts_one_training_job_per_cell(tmp_path, target, experiment):
     cwd = workdir_copy(tmp_path)
     out = snakemake(cwd, "-n", target, "--config", "scale=paper")
     counts = job_counts(out.stdout + out.stderr)
     training = sum(n for rule, n in counts.items() if rule.startswith("train_"))
-    assert CONFIG["scales"]["paper"]["group_size"] == 1
-    assert training == expected_runs(experiment, "paper")  # 240 for Table 6, 200 for Table 2
+    # A paper-scale job trains the 5 seeds of one cell as one ensemble.
+    assert CONFIG["scales"]["paper"]["group_size"] == len(CONFIG["scales"]["paper"]["seeds"]) == 5
+    assert training == expected_runs(experiment, "paper") // 5  # 240 / 5 for Table 6, 200 / 5 for Table 2
     assert counts["make_dataset"] == len(CONFIG["experiments"][experiment]["tasks"])
+
+
+def test_a_table_published_from_part_of_its_runs_does_not_pass_for_the_full_one(tmp_path):
+    """`finished_only=True` publishes a campaign's pieces; afterwards the full target must still train
+    the rest. Snakemake does not rerun a job whose output exists because an input is missing, so rule
+    curves records the runs it aggregated and is asked to rerun when they differ (rerun_request)."""
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "--cores", "1", "results/paper/curves/table6.csv", "--config", "scale=paper", "finished_only=True")
+    assert (cwd / "results" / "paper" / "curves" / "table6.csv").is_file()  # no run finished: an empty table
+    assert "Nothing to be done" in (lambda o: o.stdout + o.stderr)(
+        snakemake(cwd, "-n", "results/paper/curves/table6.csv", "--config", "scale=paper", "finished_only=True"))
+    counts = job_counts((lambda o: o.stdout + o.stderr)(snakemake(cwd, "-n", "results/table6.csv", "--config", "scale=paper")))
+    assert counts.get("curves") == 1
+    assert sum(n for rule, n in counts.items() if rule.startswith("train_")) == expected_runs("table6", "paper") // 5
 
 
 @pytest.mark.parametrize(

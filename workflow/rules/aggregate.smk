@@ -6,9 +6,10 @@ from ipl.analysis.tables import TABLE1_EXPERIMENTS
 
 rule curves:
     input:
-        lambda wc: curves_of(wc.experiment),
+        lambda wc: curves_of(wc.experiment) + rerun_request(wc.experiment),
     output:
-        f"{OUT}/curves/{{experiment}}.csv",
+        curves=f"{OUT}/curves/{{experiment}}.csv",
+        runs=f"{OUT}/curves/{{experiment}}.runs.json",
     params:
         records=lambda wc: records_json(wc.experiment),
     log:

@@ -1,6 +1,7 @@
 # Shared helpers: the experiment plan comes from ipl.plan, which reads only the config.
 import functools
 import json
+import math
 import os
 import shlex
 import sys
@@ -39,6 +40,31 @@ def curves_of(experiment):
 
 def records_json(experiment):
     return json.dumps(records_of(experiment))
+
+
+def rerun_request(experiment):
+    """An input that makes rule curves rerun when its runs are not the ones the curves file holds.
+
+    Snakemake does not rerun a job whose output exists because an input is missing, so a curves file
+    made from part of the runs (`finished_only=True`: a campaign published in pieces) would pass for
+    the full one, and `snakemake results/table6.csv` would train nothing. The rule writes the run list
+    it aggregated beside the file (<experiment>.runs.json); when that differs from the list asked for
+    now (or is absent), a request file written now, so newer than the curves, joins the inputs."""
+    curves = f"{OUT}/curves/{experiment}.csv"
+    if not os.path.exists(curves):
+        return []
+    planned = records_json(experiment)
+    try:
+        with open(f"{OUT}/curves/{experiment}.runs.json") as built:
+            if json.load(built) == json.loads(planned):
+                return []
+    except (OSError, ValueError):
+        pass
+    request = f"{OUT}/curves/.{experiment}.rerun"
+    with open(request, "w") as f:
+        f.write(planned)
+    return [request]
+
 
 # Each scale's tables, curves and figures live in their own folder, so no run at one scale overwrites
 # or invalidates another's; results/<name> is a copy for the configured scale (rule current_scale).
@@ -89,3 +115,20 @@ def refused_input(message):
 @functools.lru_cache(maxsize=None)
 def dataset_digest(path):
     return file_sha256(path)
+
+
+@functools.lru_cache(maxsize=1)
+def cost_model():
+    from ipl.cost import CostModel
+
+    return CostModel(config, SCALE, Path.cwd())
+
+
+def job_runtime_minutes(job):
+    """A training job's time limit (the `runtime` resource, SLURM's --time): 1.5 × its projected CPU
+    time on one core (ipl/cost.py: a finished job of the same kind, else bench.json), never below the
+    scale's `resources.runtime_minutes`, which alone applies while nothing is measured. A 3×256 job
+    of five paper-scale runs needs about ten hours, a 2×35 one under one."""
+    floor = config["resources"]["runtime_minutes"][SCALE]
+    seconds = cost_model().estimate(job).cpu_seconds
+    return floor if seconds is None else max(floor, math.ceil(1.5 * seconds / 60))

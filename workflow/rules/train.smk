@@ -21,6 +21,6 @@ for job in TRAIN_JOBS:
         threads: 1
         resources:
             mem_mb=config["resources"]["mem_mb"],
-            runtime=config["resources"]["runtime_minutes"][SCALE],
+            runtime=job_runtime_minutes(job),
         shell:
             "{params.command} > {log} 2>&1"
