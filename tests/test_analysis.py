@@ -915,3 +915,49 @@ def test_precision_curves_picture(tmp_path):
 
     out = figures.precision_curves(precision_runs(tmp_path), tmp_path / "precision_curves.png")
     assert matplotlib.image.imread(out).shape[0] > 100
+
+
+# --------------------------------------------------------------------------------------------
+# Table 6's claim: IPL-AWAC 2x64 at or above both MR networks
+
+
+def claim_cells():
+    """A Table 6 result table by hand (ours: the paper's statistic over n seeds; the paper's, over 5):
+      drawer-open 500: IPL 90 ± 0 against MR 2x64 10 ± 0 (5 seeds each) -> +80, no spread -> above;
+                       MR 2x35 has no runs -> no comparison of ours. Paper 89.8 ± 11.3 vs 13.4 ± 13.9:
+                       +76.4, standard errors 5.65 and 6.95, Welch df 7.68 -> about ± 20.9 -> above
+      sweep-into 500:  IPL 50 ± 10 against MR 2x64 60 ± 10: −10, standard errors 5 and 5, df 8,
+                       t 2.306 x 7.07 = ± 16.3 -> level; against MR 2x35 60 ± 0 with IPL 10 ± 0 -> below
+    """
+    def cell(task, method, arch, n, mean, std, paper_mean, paper_std, query_size=500):
+        return {"task": task, "method": method, "arch": arch, "query_size": query_size, "n_seeds": n,
+                "paper_stat_mean": mean if n else np.nan, "paper_stat_std": std if n else np.nan,
+                "paper_mean": paper_mean, "paper_std": paper_std}
+
+    return pd.DataFrame([
+        cell("drawer-open-v3", "ipl_awac", "2x64", 5, 90.0, 0.0, 89.8, 11.3),
+        cell("drawer-open-v3", "mr_iql", "2x64", 5, 10.0, 0.0, 13.4, 13.9),
+        cell("drawer-open-v3", "mr_iql", "2x35", 0, np.nan, np.nan, 9.2, 8.2),
+        cell("sweep-into-v3", "ipl_awac", "2x64", 5, 50.0, 10.0, 60.0, 10.0),
+        cell("sweep-into-v3", "mr_iql", "2x64", 5, 60.0, 10.0, 50.0, 10.0),
+        cell("sweep-into-v3", "ipl_awac", "2x64", 5, 10.0, 0.0, 10.0, 0.0, query_size=1000),
+        cell("sweep-into-v3", "mr_iql", "2x35", 5, 60.0, 0.0, 60.0, 0.0, query_size=1000),
+    ])
+
+
+def test_claim_table_by_hand():
+    claims = tables.claim_table(claim_cells()).set_index(["task", "query_size", "base_method", "base_arch"])
+    drawer = claims.loc[("drawer-open-v3", 500, "mr_iql", "2x64")]
+    assert (drawer.ours_diff, drawer.ours_low, drawer.ours_high, drawer.ours_relation) == (80.0, 80.0, 80.0, "above")
+    assert drawer.paper_diff == pytest.approx(76.4) and drawer.paper_relation == "above"
+    assert drawer.paper_high - drawer.paper_diff == pytest.approx(20.9, abs=0.1)
+    no_runs = claims.loc[("drawer-open-v3", 500, "mr_iql", "2x35")]
+    assert no_runs.ours_relation == "no runs" and np.isnan(no_runs.ours_diff) and no_runs.paper_relation == "above"
+    level = claims.loc[("sweep-into-v3", 500, "mr_iql", "2x64")]
+    assert level.ours_diff == -10.0 and level.ours_high == pytest.approx(-10.0 + 2.306004 * np.sqrt(50))
+    assert level.ours_relation == "level"
+    assert claims.loc[("sweep-into-v3", 1000, "mr_iql", "2x35")].ours_relation == "below"
+    summary = {s["task"]: s for s in tables.claim_summary(tables.claim_table(claim_cells()))}
+    assert (summary["drawer-open-v3"]["compared"], summary["drawer-open-v3"]["of"]) == (1, 2)
+    assert not summary["drawer-open-v3"]["contradicted"] and summary["drawer-open-v3"]["ours_above"] == 1
+    assert summary["sweep-into-v3"]["contradicted"] and summary["sweep-into-v3"]["ours_level"] == 1

@@ -557,3 +557,72 @@ def precision_verdicts(table: pd.DataFrame) -> pd.DataFrame:
                      **{v: verdicts.count(v) for v in (AGREES, INCONCLUSIVE, DIFFERS, NO_RUNS)},
                      "bf16_default": bool(verdicts) and all(v == AGREES for v in verdicts)})
     return pd.DataFrame(rows)
+
+
+# --------------------------------------------------------------------------------------------
+# Table 6's claim: IPL-AWAC 2x64 at or above both MR networks
+
+CLAIM_METHOD = ("ipl_awac", "2x64")
+CLAIM_BASELINES = (("mr_iql", "2x64"), ("mr_iql", "2x35"))
+ABOVE, LEVEL, BELOW = "above", "level", "below"
+CLAIM_RULE = (
+    "IPL-AWAC 2×64 minus the MR network in the same task and query size, both with the paper's statistic over "
+    "their seeds, with the Welch 95% interval of the difference: *above* when the interval is above 0, *below* "
+    "when it is below 0, *level* when it contains 0 (the seeds cannot tell the two apart). A *below* cell "
+    "contradicts the paper's claim; an *above* one supports it."
+)
+
+
+def _relation(low: float, high: float) -> str:
+    return ABOVE if low > 0 else BELOW if high < 0 else LEVEL
+
+
+def claim_table(table: pd.DataFrame) -> pd.DataFrame:
+    """Per task, query size and MR network of a Table 6 result table: IPL-AWAC 2x64 − MR, ours and the
+    paper's, each with its Welch interval and relation. Cells without runs on both sides are left out
+    of ours (NaN), never guessed."""
+    from .stats import PAPER_SEEDS, standard_error, welch_interval
+
+    def side(cell, mean, std, n):
+        n = 0 if _missing(n) else int(n)
+        std = 0.0 if _missing(cell[std]) else float(cell[std])  # a paper mean without a std is taken as exact
+        return (float(cell[mean]), std, n) if not _missing(cell[mean]) and n >= 1 else None
+
+    def difference(a, b):
+        if a is None or b is None or a[2] < 2 or b[2] < 2:
+            return {"diff": math.nan, "low": math.nan, "high": math.nan, "relation": NO_RUNS}
+        d = a[0] - b[0]
+        low, high = welch_interval(d, standard_error(a[1], a[2]), a[2], standard_error(b[1], b[2]), b[2])
+        return {"diff": d, "low": low, "high": high, "relation": _relation(low, high)}
+
+    cells = {(r["task"], r["method"], r["arch"], int(r["query_size"])): r for r in table.to_dict("records")}
+    rows = []
+    for (task, method, arch, query_size), ipl in cells.items():
+        if (method, arch) != CLAIM_METHOD:
+            continue
+        for base_method, base_arch in CLAIM_BASELINES:
+            base = cells.get((task, base_method, base_arch, query_size))
+            if base is None:
+                continue
+            ours = difference(side(ipl, "paper_stat_mean", "paper_stat_std", ipl["n_seeds"]),
+                              side(base, "paper_stat_mean", "paper_stat_std", base["n_seeds"]))
+            paper = difference(side(ipl, "paper_mean", "paper_std", PAPER_SEEDS),
+                               side(base, "paper_mean", "paper_std", PAPER_SEEDS))
+            rows.append({"task": task, "query_size": query_size, "base_method": base_method, "base_arch": base_arch,
+                         "ipl_mean": ipl["paper_stat_mean"], "base_mean": base["paper_stat_mean"],
+                         "ipl_seeds": 0 if _missing(ipl["n_seeds"]) else int(ipl["n_seeds"]),
+                         "base_seeds": 0 if _missing(base["n_seeds"]) else int(base["n_seeds"]),
+                         **{f"ours_{k}": v for k, v in ours.items()}, **{f"paper_{k}": v for k, v in paper.items()}})
+    return pd.DataFrame(rows)
+
+
+def claim_summary(claims: pd.DataFrame) -> list[dict]:
+    """Per task: how many compared cells are above / level / below, ours and the paper's."""
+    summary = []
+    for task, rows in claims.groupby("task", sort=False):
+        compared = rows[rows["ours_relation"] != NO_RUNS]
+        summary.append({"task": task, "compared": len(compared), "of": len(rows),
+                        **{f"ours_{r}": int((compared["ours_relation"] == r).sum()) for r in (ABOVE, LEVEL, BELOW)},
+                        **{f"paper_{r}": int((rows["paper_relation"] == r).sum()) for r in (ABOVE, LEVEL, BELOW)},
+                        "contradicted": bool((compared["ours_relation"] == BELOW).any())})
+    return summary

@@ -12,7 +12,7 @@ import jinja2
 import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
-from ipl.analysis.tables import PRECISION_RULE, precision_verdicts
+from ipl.analysis.tables import CLAIM_RULE, PRECISION_RULE, claim_summary, claim_table, precision_verdicts
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
 
 from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, PICTURES_OF, SUITE_LABELS, at_scale
@@ -185,10 +185,24 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     # Table 6 and Table 2 also trained on the authors' released files: both sources side by side.
     data_sources = data_source_section(root, pages.common["config"], status["id"], status["scale"],
                                        status["artifact"].experiments)
+    claims = _claims(root, status) if status["id"] == "table6" else []
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
+                claims=claims, claim_rule=CLAIM_RULE,
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
                 download=f"{status['id']}.csv", findings=load_findings(root, status["id"]),
                 data_sources=data_sources)
+
+
+def _claims(root: Path, status: dict) -> list[dict]:
+    """Table 6's claim checked at the page's scale and at each other scale with a table (the paper-scale
+    campaign while it runs): per scale, the per-task summary and the cells."""
+    found = []
+    for scale in [status["scale"], *status["other_scales"]]:
+        table = read_table(root, "table6", scale)
+        claims = claim_table(table) if table is not None else None
+        if claims is not None and len(claims):
+            found.append({"scale": scale, "summary": claim_summary(claims), "cells": claims.to_dict("records")})
+    return found
 
 
 def _precision_page(pages: Pages, root: Path, status: dict) -> None:
