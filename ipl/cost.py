@@ -132,10 +132,12 @@ class CostModel:
             return None
         return row["naive_ms_per_seed_step"] if members == 1 else row["ensemble_ms_per_seed_step"]
 
-    def estimate(self, job: Job) -> JobEstimate:
+    def estimate(self, job: Job, use_measured: bool = True) -> JobEstimate:
+        """The job's CPU seconds; ``use_measured=False`` projects from bench.json alone (what the
+        README's cost table said before any job of the kind had run)."""
         runs = len(job.runs)
         steps = self._schedule(job)["steps"]
-        per_run_step = self.measured.get(_kind(job))
+        per_run_step = self.measured.get(_kind(job)) if use_measured else None
         if per_run_step is not None:
             return JobEstimate(job.name, runs, per_run_step * runs * steps, "measured job of the same kind")
         first = job.runs[0]
@@ -147,6 +149,35 @@ class CostModel:
         eval_seconds = runs * self._full_eval_steps(job) * fraction / evaluation["evaluator_env_steps_per_s"]
         source = "bench.json" + (f", evaluation at {100 * fraction:.0f}% of full length (measured)" if fraction < 1 else "")
         return JobEstimate(job.name, runs, runs * steps * update_ms / 1000 + eval_seconds, source)
+
+
+def measured_against_projection(config: dict, scale: str, root: Path, experiment: str) -> list[dict]:
+    """Per task, method and network of an experiment: its finished jobs' measured CPU seconds (their
+    Snakemake benchmark files) against what bench.json projected for the same jobs."""
+    from ipl.plan import experiment_runs
+
+    model = CostModel(config, scale, root)
+    wanted = {r.run_dir for r in experiment_runs(config, experiment, scale)}
+    rows: dict[tuple, dict] = {}
+    for job in plan_jobs(config, scale):
+        if not any(r.run_dir in wanted for r in job.runs) or not all(_finished(r.run_dir, root) for r in job.runs):
+            continue
+        measured = _read_benchmark(root / f"results/benchmarks/{scale}/train/{job.name}.tsv")
+        projected = model.estimate(job, use_measured=False).cpu_seconds
+        if measured is None:
+            continue
+        first = job.runs[0]
+        row = rows.setdefault((first.task, first.method, first.arch), {
+            "task": first.task, "method": first.method, "arch": first.arch, "jobs": 0, "runs": 0,
+            "measured_cpu_seconds": 0.0, "projected_cpu_seconds": 0.0, "unprojected_jobs": 0})
+        row["jobs"] += 1
+        row["runs"] += len(job.runs)
+        row["measured_cpu_seconds"] += measured
+        if projected is None:
+            row["unprojected_jobs"] += 1
+        else:
+            row["projected_cpu_seconds"] += projected
+    return list(rows.values())
 
 
 def wall_clock_seconds(job_seconds: list[float], cores: int) -> float:

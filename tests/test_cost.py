@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from ipl.cost import CostModel, main, pending_jobs, project, target_experiments, wall_clock_seconds
+from ipl.cost import CostModel, main, measured_against_projection, pending_jobs, project, target_experiments, wall_clock_seconds
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -63,6 +63,27 @@ def test_measured_job_of_the_same_kind_is_preferred(tmp_path):
     assert pending_jobs(config, ["table6"], tmp_path) == [second]
     estimate = CostModel(config, "quick", tmp_path).estimate(second)
     assert estimate.cpu_seconds == pytest.approx(900.0) and estimate.source.startswith("measured")
+
+
+def test_measured_cost_is_set_against_the_bench_projection(tmp_path):
+    """The site's "what it cost": a finished job's benchmark file beside bench.json's projection for it."""
+    config = dict(CONFIG, scale="quick", group_size=6)
+    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
+                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
+    _bench(tmp_path, ms=1.0, env_rate=1000.0)
+    first, _ = pending_jobs(config, ["table6"], tmp_path)
+    for run in first.runs:
+        folder = tmp_path / run.run_dir
+        folder.mkdir(parents=True)
+        (folder / "curve.csv").write_text("step,success_rate\n")
+        (folder / "meta.json").write_text(json.dumps({"eval_env_steps": 6 * 11 * 10 * 500}))  # full length
+    bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
+    bench.parent.mkdir(parents=True)
+    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t900\t900.0\n")
+    [row] = measured_against_projection(config, "quick", tmp_path, "table6")
+    # 6 runs x 15,000 steps x 1 ms + 6 runs x 11 evaluations x 10 episodes x 500 steps at 1,000 steps/s.
+    assert (row["jobs"], row["runs"], row["measured_cpu_seconds"]) == (1, 6, 900.0)
+    assert row["projected_cpu_seconds"] == pytest.approx(6 * 15.0 + 6 * 55.0)
 
 
 def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):

@@ -12,6 +12,7 @@ import jinja2
 import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
+from ipl.cost import measured_against_projection
 from ipl.analysis.tables import CLAIM_RULE, PRECISION_RULE, claim_summary, claim_table, precision_verdicts
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
 
@@ -186,8 +187,9 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     data_sources = data_source_section(root, pages.common["config"], status["id"], status["scale"],
                                        status["artifact"].experiments)
     claims = _claims(root, status) if status["id"] == "table6" else []
+    costs = _costs(root, pages.common["config"], status)
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
-                claims=claims, claim_rule=CLAIM_RULE,
+                claims=claims, claim_rule=CLAIM_RULE, costs=costs,
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
                 download=f"{status['id']}.csv", findings=load_findings(root, status["id"]),
                 data_sources=data_sources)
@@ -202,6 +204,20 @@ def _claims(root: Path, status: dict) -> list[dict]:
         claims = claim_table(table) if table is not None else None
         if claims is not None and len(claims):
             found.append({"scale": scale, "summary": claim_summary(claims), "cells": claims.to_dict("records")})
+    return found
+
+
+def _costs(root: Path, config: dict, status: dict) -> list[dict]:
+    """Per scale the table has runs at: its finished jobs' measured CPU time against bench.json's projection."""
+    found = []
+    for scale in [status["scale"], *status["other_scales"]]:
+        if scale not in config["scales"]:
+            continue
+        rows = measured_against_projection(config, scale, root, status["artifact"].experiments[0])
+        for row in rows:
+            row["method_label"] = method_label(row["method"])
+        if rows:
+            found.append({"scale": scale, "rows": rows})
     return found
 
 
