@@ -242,7 +242,8 @@ def test_paper_dry_run_plans_the_paper_jobs_on_the_release_files(tmp_path, exper
     counts = job_counts(text)
     spec = CONFIG["experiments"][experiment]
     runs = len(spec["tasks"]) * len(spec["runs"]) * len(spec["query_sizes"]) * len(CONFIG["scales"]["paper"]["seeds"])
-    assert sum(n for rule, n in counts.items() if rule.startswith("train_")) == runs  # 240 for Table 6, 200 for Table 2
+    jobs = runs // CONFIG["scales"]["paper"]["group_size"]  # a job trains the 5 seeds of a cell
+    assert sum(n for rule, n in counts.items() if rule.startswith("train_")) == jobs  # 48 for Table 6, 40 for Table 2
     assert counts["fetch_external"] == counts["verify_external"] == len(spec["tasks"])
     assert "make_dataset" not in counts  # nothing regenerated
     datasets = set(re.findall(r"--dataset (\S+)", text))
