@@ -21,8 +21,9 @@ scales:
     group_size: 5     # runs per training process, trained as one batched ensemble (1 = one job per run): the 5 seeds of a cell, 2.3-3x cheaper than alone
     data: {profile: full, episodes_per_block: 100, episode_length: 500, pool_size: 10000}
     suites:           # the D4RL / RoboMimic protocol (Appendix B): replaces the MetaWorld schedule above
-      d4rl: {steps: 1000000, eval_every: 5000, eval_episodes: 10, max_episode_steps: 1000}
-      robomimic: {steps: 1000000, eval_every: 50000, eval_episodes: 25}  # horizon: the file's env metadata, else 1000
+      # 1M steps per run is a cluster job: one run per job, so the runs spread over the nodes
+      d4rl: {steps: 1000000, eval_every: 5000, eval_episodes: 10, max_episode_steps: 1000, group_size: 1}
+      robomimic: {steps: 1000000, eval_every: 50000, eval_episodes: 25, group_size: 1}  # horizon: the file's env metadata, else 1000
   quick:              # a shorter protocol for one machine: 3 seeds, 15k steps, 10 eval episodes
     seeds: [1, 2, 3]
     steps: 15000
