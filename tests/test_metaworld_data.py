@@ -3,6 +3,7 @@
 import hashlib
 import shutil
 import warnings
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -285,3 +286,30 @@ def test_corrupt_workflow_dataset_says_delete_and_rerun_snakemake(tiny_metaworld
         load_metaworld_dataset(broken)
     message = str(caught.value)
     assert f"rm {broken} && snakemake --cores 1 {broken}" in message and "<task>" not in message
+
+
+def test_dataset_report_by_hand():
+    """4 blocks of one 4-step episode; only the expert's succeeds, at steps 1 and 2 (reward 1 per step).
+    Pairs of 2-step segments: (0 | 4) labelled "first", (4 | 8) a tie."""
+    from ipl.data.metaworld_offline import OfflineDataset
+    from ipl.data.report import block_rows, label_rows
+
+    zeros = np.zeros(16, dtype=np.float32)
+    data = OfflineDataset(
+        path=Path("hand.h5"), observations=np.zeros((16, 39), np.float32), actions=np.zeros((16, 4), np.float32),
+        next_observations=np.zeros((16, 39), np.float32), rewards=np.r_[np.ones(4), np.zeros(12)].astype(np.float32),
+        successes=np.r_[[0, 1, 1, 0], np.zeros(12)].astype(np.float32), terminals=zeros.astype(bool),
+        timeouts=zeros.astype(bool), episode_starts=np.array([0, 4, 8, 12]), episode_lengths=np.array([4, 4, 4, 4]),
+        episode_blocks=np.array([0, 1, 2, 3], np.int8), episode_policy_tasks=np.array(["a", "a", "b", "random"]),
+        episode_configurations=np.zeros((4, 6)), preference_start_1=np.array([0, 4]),
+        preference_start_2=np.array([4, 8]), preference_return_1=np.array([1.0, 0.0], np.float32),
+        preference_return_2=np.array([0.0, 0.0], np.float32), preference_labels=np.array([0.0, 0.5], np.float32),
+        attrs={"task": "hand-v3", "segment_length": 2, "seed": 0})
+    expert, other = block_rows(data)[:2]
+    assert (expert["block"], expert["episode_success_pct"], expert["step_success_pct"], expert["mean_return"]) == \
+        ("expert", 100.0, 50.0, 4.0)
+    assert (other["episode_success_pct"], other["mean_return"]) == (0.0, 0.0)
+    [labels] = label_rows(data, [2])
+    assert (labels["prefer_first_pct"], labels["tie_pct"], labels["prefer_second_pct"]) == (50.0, 50.0, 0.0)
+    # Segments [0:2] (a success), [4:6], [4:6], [8:10]; only the first pair has exactly one success.
+    assert (labels["segments_with_success_pct"], labels["pairs_with_one_success_pct"]) == (25.0, 50.0)

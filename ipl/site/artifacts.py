@@ -74,7 +74,7 @@ ARTIFACT_BY_ID = {a.id: a for a in ARTIFACTS}
 
 # Every result file the site reads (none is a declared input of the site rule; see site.smk).
 RESULT_TABLES = ("table1", "table1_d4rl", "table1_robomimic", "table2", "table4", "table5", "table6", "controls",
-                 "precision_check", "fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps")
+                 "precision_check", "data_blocks", "data_labels", "fig6_lambda", "fig6_reward_steps", "fig6_d4rl_lambda", "fig6_d4rl_reward_steps")
 
 FIGURES = tuple(a.id for a in ARTIFACTS if a.kind == "figure")
 

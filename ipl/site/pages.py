@@ -188,8 +188,9 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
                                        status["artifact"].experiments)
     claims = _claims(root, status) if status["id"] == "table6" else []
     costs = _costs(root, pages.common["config"], status)
+    datasets = _dataset_report(root, pages.common["config"], status) if status["id"] in ("table6", "table2") else None
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
-                claims=claims, claim_rule=CLAIM_RULE, costs=costs,
+                claims=claims, claim_rule=CLAIM_RULE, costs=costs, dataset_report=datasets,
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
                 download=f"{status['id']}.csv", findings=load_findings(root, status["id"]),
                 data_sources=data_sources)
@@ -219,6 +220,18 @@ def _costs(root: Path, config: dict, status: dict) -> list[dict]:
         if rows:
             found.append({"scale": scale, "rows": rows})
     return found
+
+
+def _dataset_report(root: Path, config: dict, status: dict) -> dict | None:
+    """results/<scale>/data_blocks.csv and data_labels.csv (rule data_report) for the page's tasks, at
+    the page's scale or else another with the files (the scales share the paper-scale datasets)."""
+    tasks = config["experiments"][status["artifact"].experiments[0]]["tasks"]
+    for scale in [status["scale"], *status["other_scales"]]:
+        blocks, labels = read_table(root, "data_blocks", scale), read_table(root, "data_labels", scale)
+        if blocks is not None and labels is not None:
+            return {"scale": scale, "blocks": blocks[blocks["task"].isin(tasks)].to_dict("records"),
+                    "labels": labels[labels["task"].isin(tasks)].to_dict("records")}
+    return None
 
 
 def _precision_page(pages: Pages, root: Path, status: dict) -> None:

@@ -35,3 +35,27 @@ rule dataset_changed:
     localrule: True
     shell:
         "echo 'content changed since the runs that read it; they retrain' > {output}"
+
+
+# What the Table 6 and Table 2 datasets hold: per block, success and return; per query size, label
+# balance and how many segments contain a success (ipl/data/report.py). The first check for a task
+# whose results differ from the paper.
+#   snakemake --cores 2 results/paper/data_blocks.csv --config scale=paper
+DATA_REPORT_TASKS = sorted({t for name in ("table6", "table2") if name in config["experiments"]
+                            for t in config["experiments"][name]["tasks"]})
+DATA_REPORT_QUERY_SIZES = sorted({q for name in ("table6", "table2") if name in config["experiments"]
+                                  for q in config["experiments"][name]["query_sizes"]})
+
+
+rule data_report:
+    input:
+        [dataset_path(config, SCALE, task) for task in DATA_REPORT_TASKS],
+    output:
+        blocks=f"{OUT}/data_blocks.csv",
+        labels=f"{OUT}/data_labels.csv",
+    params:
+        query_sizes=DATA_REPORT_QUERY_SIZES,
+    log:
+        f"results/logs/{SCALE}/aggregate/data_report.log",
+    script:
+        "../scripts/data_report.py"
