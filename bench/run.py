@@ -240,9 +240,11 @@ def projections(updates: list[dict], evals: dict[str, dict], fractions: dict) ->
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=60)
-    parser.add_argument("--members", type=int, default=20,
-                        help="runs per batched ensemble for the small nets (Table 6: 5 seeds x 4 query sizes)")
-    parser.add_argument("--members-large", type=int, default=5, help="runs per ensemble for the 3x256 nets")
+    paper_group = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["scales"]["paper"]["group_size"]
+    parser.add_argument("--members", type=int, default=paper_group,
+                        help="runs per batched ensemble, as a paper-scale job trains them (config: scales.paper.group_size)")
+    parser.add_argument("--members-wide", type=int, default=20,
+                        help="a wider ensemble also timed for the small nets (Table 6: 5 seeds x 4 query sizes)")
     parser.add_argument("--out", default=str(ROOT / "results" / "bench"))
     parser.add_argument("--dataset", default=None,
                         help="a paper-scale MetaWorld dataset to reuse (default: generate one, ~3 minutes)")
@@ -255,19 +257,19 @@ def main() -> None:
         dataset = Path(args.dataset) if args.dataset else generate_metaworld_dataset(
             "button-press-v3", 0, Path(tmp) / "bench.h5", episodes_per_block=100, episode_length=500,
             pool_size=10000, progress=False)
-        updates = []
+        updates, updates_wide = [], []  # at the paper jobs' ensemble size; small nets also at a wider one
         for method, hidden in (("ipl_awac", [64, 64]), ("mr_iql", [64, 64]), ("mr_iql", [35, 35]),
                                ("ipl_iql", [256, 256, 256]), ("mr_iql", [256, 256, 256])):
             small = hidden[0] < 256
             repeats = args.repeats if small else max(5, args.repeats // 4)
-            members = args.members if small else args.members_large
-            u = update_rates(dataset, method, hidden, members, repeats)
-            updates.append(u)
-            print(f"update {method:9s} {u['arch']:6s} (K={members}): naive {u['naive_ms_per_seed_step']:.2f}, "
-                  f"fp32 ensemble {u['ensemble_ms_per_seed_step']:.2f} ({u['speedup']:.2f}x naive), bf16 ensemble "
-                  f"{u['ensemble_bf16_ms_per_seed_step']:.2f} ms/seed-step ({u['bf16_speedup_vs_fp32_ensemble']:.2f}x fp32); "
-                  f"{u['fraction_of_fp32_matmul_rate']['fp32']:.0%} of the fp32 and "
-                  f"{u['fraction_of_bf16_matmul_rate']['bf16']:.0%} of the bf16 matmul rate", flush=True)
+            for members, rows in [(args.members, updates)] + ([(args.members_wide, updates_wide)] if small else []):
+                u = update_rates(dataset, method, hidden, members, repeats)
+                rows.append(u)
+                print(f"update {method:9s} {u['arch']:6s} (K={members}): naive {u['naive_ms_per_seed_step']:.2f}, "
+                      f"fp32 ensemble {u['ensemble_ms_per_seed_step']:.2f} ({u['speedup']:.2f}x naive), bf16 ensemble "
+                      f"{u['ensemble_bf16_ms_per_seed_step']:.2f} ms/seed-step ({u['bf16_speedup_vs_fp32_ensemble']:.2f}x fp32); "
+                      f"{u['fraction_of_fp32_matmul_rate']['fp32']:.0%} of the fp32 and "
+                      f"{u['fraction_of_bf16_matmul_rate']['bf16']:.0%} of the bf16 matmul rate", flush=True)
         evals = {}
         for task in TABLE2_TASKS:
             evals[task] = evaluation_rate(task, episodes=20, steps=100, repeats=args.eval_repeats)
@@ -284,7 +286,8 @@ def main() -> None:
 
     default_precision = yaml.safe_load((ROOT / "ipl/configs/metaworld.yaml").read_text())["common"]["network"]["precision"]
     by_key = {(u["method"], u["arch"]): u for u in updates}
-    small = [by_key[k]["speedup"] for k in (("ipl_awac", "2x64"), ("mr_iql", "2x64"), ("mr_iql", "2x35"))]
+    small_keys = (("ipl_awac", "2x64"), ("mr_iql", "2x64"), ("mr_iql", "2x35"))
+    small = [by_key[k]["speedup"] for k in small_keys]  # at the ensemble size the paper jobs train
     summary = {
         # With the suite's defaults: ensembles, early-stopped evaluation, the default precision.
         "table6_paper_cpu_hours": projected["table6"][f"{default_precision}_cpu_hours"],
@@ -299,7 +302,9 @@ def main() -> None:
         "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "torch_threads": 1,
                     "load_average_at_end": os.getloadavg()},
         "versions": package_versions(), "default_precision": default_precision,
-        "members": {"small_nets": args.members, "3x256": args.members_large}, "updates": updates,
+        "members": {"paper_jobs": args.members, "small_nets_wide": args.members_wide}, "updates": updates,
+        "updates_wide": updates_wide,
+        "small_net_ensemble_speedup_vs_naive_wide": min(u["speedup"] for u in updates_wide),
         "evaluation": evals, "early_stop_fraction": {f"{t} {m}": f for (t, m), f in sorted(fractions.items())},
         "projected_paper_scale": projected, "memory": memory, "summary": summary,
     }

@@ -123,7 +123,9 @@ class CostModel:
                 return
 
     def _update_ms(self, method: str, arch: str, members: int) -> float | None:
-        rows = (self.bench or {}).get("updates", [])
+        # The ensemble size nearest the job's, of those bench.json timed (a wider ensemble is cheaper per run).
+        rows = sorted((self.bench or {}).get("updates", []) + (self.bench or {}).get("updates_wide", []),
+                      key=lambda u: abs(u.get("members", members) - members))
         exact = [u for u in rows if u["method"] == method and u["arch"] == arch]
         same_arch = [u for u in rows if u["arch"] == arch]
         # Oracle and zero-reward IQL run MR's IQL step without its reward model: MR's rate bounds them.
