@@ -1,6 +1,7 @@
 """The Snakemake workflow: job counts from the config, config errors before any job, the SLURM
 profile, and the real DAG end to end at smoke scale in a temporary folder."""
 
+import math
 import re
 import shutil
 import subprocess
@@ -244,3 +245,22 @@ def test_bf16_runs_and_results_live_apart_from_fp32(tmp_path):
     assert "results/quick/bf16/table6.csv" in text and "/paper-bf16/default/" in text
     assert "network.precision=bf16" in text
     assert "results/quick/table6.csv" not in text.replace("results/quick/bf16/", "")
+
+
+def test_a_job_asks_for_one_and_a_half_times_its_projected_time(tmp_path):
+    """The runtime resource (SLURM's --time) follows the cost projection, never below the config's floor."""
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "-n", "results/table2.csv", "--config", "scale=paper")
+    floor = CONFIG["resources"]["runtime_minutes"]["paper"]
+    assert set(re.findall(r"runtime=(\d+)", out.stdout)) <= {str(floor), "30"}  # no bench.json: the floor
+    (cwd / "results" / "bench").mkdir(parents=True)
+    shutil.copy(ROOT / "results" / "bench" / "bench.json", cwd / "results" / "bench" / "bench.json")
+    out = snakemake(cwd, "-n", "results/table2.csv", "--config", "scale=paper")
+    from ipl.cost import CostModel
+    from ipl.plan import plan_jobs
+
+    config = dict(CONFIG, scale="paper")
+    job = next(j for j in plan_jobs(config, "paper") if j.name.startswith("train_paper_assembly_v3_ipl_iql_3x256"))
+    expected = max(floor, math.ceil(1.5 * CostModel(config, "paper", cwd).estimate(job).cpu_seconds / 60))
+    block = out.stdout[out.stdout.index(f"rule {job.name}:"):].split("\n\n")[0]
+    assert f"runtime={expected}," in block and expected > floor  # a 5-run 3x256 job: about 12 hours
