@@ -205,8 +205,8 @@ def pending_jobs(config: dict, experiments: list[str], root: Path) -> list[Job]:
     from ipl.plan import experiment_runs
 
     wanted = {r.run_dir for e in experiments for r in experiment_runs(config, e, config["scale"])}
-    return [j for j in plan_jobs(config, config["scale"])
-            if any(r.run_dir in wanted for r in j.runs) and not all(_finished(r.run_dir, root) for r in j.runs)]
+    finished = lambda run: _finished(run.run_dir, root)  # noqa: E731 (as the workflow plans them)
+    return [j for j in plan_jobs(config, config["scale"], finished=finished) if any(r.run_dir in wanted for r in j.runs)]
 
 
 def hours(seconds: float) -> str:

@@ -288,13 +288,19 @@ def experiment_records(config: dict, experiment: str, scale: str | None = None) 
     return records
 
 
-def plan_jobs(config: dict, scale: str | None = None) -> list[Job]:
-    """Every training job of the scale, each run in exactly one job."""
+def plan_jobs(config: dict, scale: str | None = None, finished=None) -> list[Job]:
+    """Every training job of the scale, each run in exactly one job.
+
+    ``finished(run)`` (e.g. its curve.csv and meta.json exist) leaves such runs out before grouping:
+    they need no job, and a grouping that changed since they trained (another ``group_size``, or an
+    experiment that shares runs with another) then never puts a published run into a job that would
+    train it again."""
     scale = scale or config["scale"]
     unique: dict[str, Run] = {}
     for experiment in config["experiments"]:
         for run in experiment_runs(config, experiment, scale):
-            unique.setdefault(run.run_dir, run)
+            if finished is None or not finished(run):
+                unique.setdefault(run.run_dir, run)
     by_key: dict[tuple, list[Run]] = {}
     for run in sorted(unique.values(), key=lambda r: (r.group_key.__repr__(), r.query_size, r.seed)):
         by_key.setdefault(run.group_key, []).append(run)

@@ -94,3 +94,22 @@ def test_precision_check_plans_each_run_in_both_precisions():
     assert {r.run_dir for r in by_precision["fp32"] if r.method != "ipl_iql"} <= table6
     jobs = [j for j in plan_jobs(config) if any(r.precision == "bf16" for r in j.runs)]
     assert jobs and all({r.precision for r in j.runs} == {"bf16"} for j in jobs)
+
+
+def test_finished_runs_get_no_job_whatever_the_grouping():
+    """Figure 6's quick IPL-IQL runs at 500 queries trained as a 3-run job; Table 2 shares them, and its
+    12-run grouping would put them in a job with its other query sizes and train them again."""
+    import yaml
+
+    from ipl.plan import plan_jobs
+
+    config = yaml.safe_load(Path("config/config.yaml").read_text())
+    config["scale"] = "quick"
+    shared = lambda run: (run.task, run.method, run.query_size, run.sweep_key) == ("drawer-open-v3", "ipl_iql", 500, None)  # noqa: E731
+    grouped = [j for j in plan_jobs(config) if any(shared(r) for r in j.runs)]
+    assert any(len(j.runs) == 12 for j in grouped)  # without knowing they finished: a 12-run job
+    jobs = plan_jobs(config, finished=lambda run: shared(run) and run.precision == "fp32")
+    assert not any(shared(r) and r.precision == "fp32" for j in jobs for r in j.runs)
+    table2 = [j for j in jobs if j.runs[0].task == "drawer-open-v3" and j.runs[0].method == "ipl_iql"
+              and j.runs[0].sweep_key is None and j.runs[0].precision == "fp32"]
+    assert sorted(len(j.runs) for j in table2) == [9]  # the other query sizes, 3 seeds each

@@ -20,7 +20,6 @@ except ConfigError as error:
 
 # Jobs run with the interpreter that runs Snakemake, so an un-activated venv still works.
 PYTHON = shlex.quote(sys.executable)
-TRAIN_JOBS = plan_jobs(config, SCALE)
 SCALE_SPEC = config["scales"][SCALE]
 
 
@@ -132,3 +131,20 @@ def job_runtime_minutes(job):
     floor = config["resources"]["runtime_minutes"][SCALE]
     seconds = cost_model().estimate(job).cpu_seconds
     return floor if seconds is None else max(floor, math.ceil(1.5 * seconds / 60))
+
+
+def run_is_finished(run):
+    """A run that needs no training job: its curve.csv and meta.json exist and, when its regenerated
+    MetaWorld dataset is present, that dataset's content is the one the run recorded. Finished runs
+    are left out of the jobs (ipl.plan.plan_jobs), so no later grouping ever trains them again."""
+    meta = f"{run.run_dir}/meta.json"
+    if not (os.path.exists(run.curve) and os.path.exists(meta)):
+        return False
+    dataset = dataset_path(config, SCALE, run.task)
+    if not dataset.startswith("results/data/") or not os.path.exists(dataset):
+        return True
+    with open(meta) as f:
+        return json.load(f).get("dataset_sha256") == dataset_digest(dataset)
+
+
+TRAIN_JOBS = plan_jobs(config, SCALE, finished=run_is_finished)
