@@ -27,6 +27,18 @@ def test_finding_shows_the_rows_of_its_data_file(tmp_path):
     assert finding["command"] == "python bench/x.py"
 
 
+def test_finding_selects_the_rows_it_is_about(tmp_path):
+    (tmp_path / "results/paper").mkdir(parents=True)
+    pd.DataFrame({"task": ["drawer-open-v3", "drawer-open-v3", "sweep-into-v3"], "mean": [88.0, None, 40.0]}).to_csv(
+        tmp_path / "results/paper/table6.csv", index=False)
+    (tmp_path / FINDINGS_FILE).parent.mkdir(parents=True)
+    (tmp_path / FINDINGS_FILE).write_text(yaml.safe_dump({"findings": [
+        {"id": "x", "page": "table6", "title": "T", "text": "why",
+         "evidence": {"file": "results/paper/table6.csv", "where": {"task": "drawer-open-v3"}, "require": ["mean"]}}]}))
+    [finding] = load_findings(tmp_path, "table6")
+    assert finding["table"]["rows"] == [["drawer-open-v3", "88"]]
+
+
 def test_finding_without_its_data_file_says_so(tmp_path):
     (tmp_path / FINDINGS_FILE).parent.mkdir(parents=True)
     (tmp_path / FINDINGS_FILE).write_text(yaml.safe_dump({"findings": [

@@ -35,6 +35,10 @@ def load_findings(root: Path, page_id: str) -> list[dict]:
         table = None
         if evidence.get("file") and source.is_file():
             frame = pd.read_csv(source)
+            # Optional row selection: `where` (column: value, equal), `require` (columns with a value).
+            for column, value in (evidence.get("where") or {}).items():
+                frame = frame[frame[column].astype(str) == str(value)]
+            frame = frame.dropna(subset=evidence.get("require") or [])
             columns = {k: v for k, v in (evidence.get("columns") or {}).items() if k in frame.columns}
             frame = frame[list(columns)] if columns else frame
             table = {"header": [columns.get(c, c) for c in frame.columns],
