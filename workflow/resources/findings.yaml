@@ -40,3 +40,78 @@ findings:
         final_diag_weight_below_0.01: AWR weights below 0.01 (last eval.)
         final_diag_q: Q of the data (last eval.)
         final_diag_start_value: Value of the start states (last eval.)
+  - id: drawer-open-paper-500
+    page: table6
+    title: "Drawer-open at the paper's protocol, 500 queries: IPL-AWAC as in the paper, MR above the paper's number"
+    text: >-
+      The first paper-scale cells (200k steps, 5 seeds, 20 evaluation episodes every 2,500 steps; the table
+      below is the measurement). IPL-AWAC 2x64 reaches its best checkpoint, 88% (mean of 5 seeds), at 65k
+      steps, against the paper's 89.8 ± 11.3; after that its curve declines, to 47% at 200k. The paper's
+      statistic is the best checkpoint, so the table does not show the decline, but a reader choosing a
+      stopping point should know it. MR 2x64 does not succeed before 52,500 steps on any seed (the IQL side
+      starts late, as the diagnosis above found), then reaches 42 ± 32% at 165k: higher than the paper's
+      13.4 ± 19.0, but with 5 seeds that spread the difference is not significant. IPL-AWAC is above MR 2x64
+      by 46 points with a Welch interval of +2 to +90 (the claim table above): at 500 queries the paper's
+      ordering holds. The data carry the signal the labels need: 99% of the expert block's episodes
+      succeed, the first 500 labels are balanced (45% / 55%), and 33% of those pairs have exactly one
+      segment with a success (the data report below).
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: drawer-open-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        paper_stat_std: Std over seeds
+        paper_stat_step: At step
+        final_mean: Ours at 200k (%)
+        paper_mean: Paper (%)
+        paper_std: Paper std
+        verdict: Verdict
+  - id: sweep-into-data
+    page: table6
+    title: "Sweep-into's preference pairs rarely contain a success"
+    text: >-
+      From the data report (below; the table here is its sweep-into rows): on sweep-into only about 6% of
+      the segments in the first q pairs contain a success, and about 11% of the pairs have exactly one
+      successful segment, against 22% and 33-36% on drawer-open and 30% and 40-42% on button-press and
+      plate-slide. The expert block itself succeeds in 89% of its episodes but is flagged successful on only
+      13% of its steps: the success comes late in an episode, and a 25-step segment seldom covers it. Its
+      labels still follow the dense reward (balanced, 50% / 50% at 4,000 queries), so methods learn from
+      reward shape more than from success here. A sweep-into cell that differs from the paper should be read
+      with this in mind; we have not yet run the paper's released v2 files to compare.
+    evidence:
+      file: results/paper/data_labels.csv
+      command: snakemake --cores 2 results/paper/data_blocks.csv --config scale=paper
+      where: {task: sweep-into-v3}
+      columns:
+        query_size: Queries
+        prefer_second_pct: Prefer the 2nd (%)
+        prefer_first_pct: Prefer the 1st (%)
+        tie_pct: Ties (%)
+        segments_with_success_pct: Segments with a success (%)
+        pairs_with_one_success_pct: Pairs with exactly one successful segment (%)
+  - id: assembly-data
+    page: table2
+    title: "Assembly: the scripted expert itself seldom succeeds in MetaWorld v3"
+    text: >-
+      From the data report (the table is its assembly rows): the expert block of the regenerated assembly
+      dataset succeeds in 4% of its episodes, and under 1% of the segments in the first q pairs contain a
+      success, so any method trained on it can reach little success on assembly. The recipe is the
+      appendix's (Appendix C), run on MetaWorld v3 with its scripted policy and the appendix's action
+      noise; the paper's data were made on v2. Expect Table 2's assembly cells near 0 from these data
+      until the released v2 file (`data_source: official`) is compared.
+    evidence:
+      file: results/paper/data_blocks.csv
+      command: snakemake --cores 2 results/paper/data_blocks.csv --config scale=paper
+      where: {task: assembly-v3}
+      columns:
+        block: Block
+        episodes: Episodes
+        episode_success_pct: Episodes with a success (%)
+        step_success_pct: Steps flagged successful (%)
+        mean_return: Mean return
