@@ -864,12 +864,14 @@ def precision_runs(tmp_path):
         Δ 0 is not significant, but bf16's interval is ± 4.303 × 16.33 / √2 = ± 49.7 > 15 -> inconclusive
       D button-press IPL-AWAC 2x64: fp32 only -> no runs
       E sweep-into IPL-IQL 3x256: 60 on every seed in both -> agrees
+      F drawer-open MR 2x64: 0 on every seed in both -> inconclusive (neither ever succeeds)
     """
     cells = {"A": ("drawer-open-v3", "ipl_awac", "2x64", {"fp32": [0.8] * 3, "bf16": [0.8] * 3}),
              "B": ("sweep-into-v3", "mr_iql", "2x64", {"fp32": [0.9] * 3, "bf16": [0.2] * 3}),
              "C": ("button-press-v3", "mr_iql", "2x35", {"fp32": [0.2, 0.5, 0.8], "bf16": [0.3, 0.5, 0.7]}),
              "D": ("button-press-v3", "ipl_awac", "2x64", {"fp32": [0.4] * 3}),
-             "E": ("sweep-into-v3", "ipl_iql", "3x256", {"fp32": [0.6] * 3, "bf16": [0.6] * 3})}
+             "E": ("sweep-into-v3", "ipl_iql", "3x256", {"fp32": [0.6] * 3, "bf16": [0.6] * 3}),
+             "F": ("drawer-open-v3", "mr_iql", "2x64", {"fp32": [0.0] * 3, "bf16": [0.0] * 3})}
     records = []
     for name, (task, method, arch, by_precision) in cells.items():
         for precision, values in by_precision.items():
@@ -897,6 +899,7 @@ def test_precision_table_compares_bf16_with_fp32_by_hand(tmp_path):
     assert c.verdict == "inconclusive"
     d = table.loc[("button-press-v3", "ipl_awac", "2x64")]
     assert d.verdict == "no runs" and d.bf16_n_seeds == 0 and d.fp32_n_seeds == 3 and np.isnan(d["diff"])
+    assert table.loc[("drawer-open-v3", "mr_iql", "2x64")].verdict == "inconclusive"
     assert set(table["scale"]) == {"quick"}
 
 

@@ -502,7 +502,8 @@ PRECISION_RULE = (
     "with the statistic of the paper's tables (the best seed-mean success over the curve, with the seed std "
     "at that step), by the same Welch rule as paper versus ours, fp32 taking the paper's place: *differs* when "
     "the 95% interval of bf16 − fp32 excludes 0; *agrees* when it does not, the gap is at most "
-    "{tolerance:g} points and bf16's own 95% interval is at most ±{half:g}; *inconclusive* otherwise."
+    "{tolerance:g} points and bf16's own 95% interval is at most ±{half:g}; *inconclusive* otherwise, and "
+    "where neither precision ever succeeds (such a cell cannot show a difference)."
 )
 
 
@@ -537,9 +538,11 @@ def precision_table(
             continue
         c = compare_means(record["fp32_mean"], record["fp32_std"], record["bf16_mean"], record["bf16_std"],
                           int(record["bf16_n_seeds"]), paper_seeds=int(record["fp32_n_seeds"]))
+        # Neither precision ever succeeding says nothing about precision.
+        never = record["fp32_mean"] == 0 and record["bf16_mean"] == 0
         rows.append({"fp32_ci_low": c.paper_low, "fp32_ci_high": c.paper_high, "bf16_ci_low": c.ours_low,
                      "bf16_ci_high": c.ours_high, "diff": c.diff, "diff_ci_low": c.diff_low,
-                     "diff_ci_high": c.diff_high, "verdict": c.verdict})
+                     "diff_ci_high": c.diff_high, "verdict": INCONCLUSIVE if never else c.verdict})
     table = pd.concat([merged.reset_index(drop=True), pd.DataFrame(rows)], axis=1)
     table.insert(len(CELL_KEYS), "scale", resolved_scale)
     for column in ("fp32_n_seeds", "bf16_n_seeds"):
