@@ -42,7 +42,7 @@ findings:
         final_diag_start_value: Value of the start states (last eval.)
   - id: drawer-open-paper-500
     page: table6
-    title: "Drawer-open at the paper's protocol, 500 queries: IPL-AWAC as in the paper, MR above the paper's number"
+    title: "Drawer-open at the paper's protocol, 500 queries: IPL-AWAC above both MR networks, as in the paper"
     text: >-
       The first paper-scale cells (200k steps, 5 seeds, 20 evaluation episodes every 2,500 steps; the table
       below is the measurement). IPL-AWAC 2x64 reaches its best checkpoint, 88% (mean of 5 seeds), at 65k
@@ -50,8 +50,10 @@ findings:
       statistic is the best checkpoint, so the table does not show the decline, but a reader choosing a
       stopping point should know it. MR 2x64 does not succeed before 52,500 steps on any seed (the IQL side
       starts late, as the diagnosis above found), then reaches 42 ± 32% at 165k: higher than the paper's
-      13.4 ± 19.0, but with 5 seeds that spread the difference is not significant. IPL-AWAC is above MR 2x64
-      by 46 points with a Welch interval of +2 to +90 (the claim table above): at 500 queries the paper's
+      13.4 ± 19.0, but with 5 seeds that spread the difference is not significant. MR 2x35 never succeeds in
+      200k steps on any of its 5 seeds (0%, against the paper's 13.4 ± 13.9: not significant either, since
+      the paper's own seeds spread that far). IPL-AWAC is above MR 2x64 by 46 points (Welch interval +2 to
+      +90) and above MR 2x35 by 88 (+68 to +108; the claim table above): at 500 queries the paper's
       ordering holds. The data carry the signal the labels need: 99% of the expert block's episodes
       succeed, the first 500 labels are balanced (45% / 55%), and 33% of those pairs have exactly one
       segment with a success (the data report below).
