@@ -103,7 +103,8 @@ findings:
     text: >-
       From the data report (the table is its assembly rows): the expert block of the regenerated assembly
       dataset succeeds in 4% of its episodes, and under 1% of the segments in the first q pairs contain a
-      success, so any method trained on it can reach little success on assembly. The recipe is the
+      success, so any method trained on it can reach little success on assembly (the paper leaves
+      Assembly out of Table 6 "due to low success rate", its caption says). The recipe is the
       appendix's (Appendix C), run on MetaWorld v3 with its scripted policy and the appendix's action
       noise; the paper's data were made on v2. Expect Table 2's assembly cells near 0 from these data
       until the released v2 file (`data_source: official`) is compared.
