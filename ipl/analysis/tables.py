@@ -26,6 +26,7 @@ from .stats import (
     infer_metric,
 )
 from .stats import AGREES, DIFFERS, INCONCLUSIVE, NO_PAPER_VALUE, NO_RUNS, compare_means  # noqa: F401
+from .stats import PAPER_SEEDS, standard_error, welch_interval
 
 PAPER_RESULTS_CSV = Path(__file__).resolve().parents[2] / "workflow" / "resources" / "paper_results.csv"
 PAPER_COLUMNS = ("table", "task", "method", "arch", "query_size", "mean", "std", "source")
@@ -584,8 +585,6 @@ def claim_table(table: pd.DataFrame) -> pd.DataFrame:
     """Per task, query size and MR network of a Table 6 result table: IPL-AWAC 2x64 − MR, ours and the
     paper's, each with its Welch interval and relation. Cells without runs on both sides are left out
     of ours (NaN), never guessed."""
-    from .stats import PAPER_SEEDS, standard_error, welch_interval
-
     def side(cell, mean, std, n):
         n = 0 if _missing(n) else int(n)
         std = 0.0 if _missing(cell[std]) else float(cell[std])  # a paper mean without a std is taken as exact

@@ -12,9 +12,9 @@ import jinja2
 import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
-from ipl.cost import measured_against_projection
-from ipl.analysis.tables import CLAIM_RULE, PRECISION_RULE, claim_summary, claim_table, precision_verdicts
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
+from ipl.analysis.tables import CLAIM_RULE, PRECISION_RULE, claim_summary, claim_table, precision_verdicts
+from ipl.cost import measured_against_projection
 
 from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, PICTURES_OF, SUITE_LABELS, at_scale
 from .data_sources import data_source_section
