@@ -12,7 +12,9 @@ Measures
      simulators, batched policy call, metaworld's fast path) vs a bare loop of stock env.step;
   4. projected CPU-hours of paper-scale Table 6 and Table 2 from those rates and the early-stop
      fraction the published runs' evaluations measured: naive, fp32 ensemble, bf16 ensemble;
-  5. peak resident memory of one real training job (a subprocess of ``python -m ipl train``).
+  5. peak resident memory of one real training job (a subprocess of ``python -m ipl train``);
+  6. where an update's time goes (torch.profiler: matmuls, Adam, dtype casts, ReLU, other), per
+     network and precision, and each of the performance issue's targets: met, or missed by what factor.
 Writes results/bench/bench.json (everything) and results/bench/summary.json (the headline ratios).
 Run it on an otherwise idle machine: the ratios compare numbers measured side by side, but a busy
 machine makes both sides noisy.
@@ -135,6 +137,86 @@ def update_rates(dataset: Path, method: str, hidden: list[int], members: int, re
     }
 
 
+# Where an update's time goes: torch.profiler's self time per op, in the groups the targets turn on.
+PROFILE_GROUPS = {
+    "matmul": {"aten::mm", "aten::addmm", "aten::bmm", "aten::baddbmm", "aten::matmul"},
+    "dtype_casts_and_copies": {"aten::copy_", "aten::_to_copy", "aten::to", "ToCopyBackward0"},
+    "relu_forward_backward": {"aten::relu", "aten::clamp_min", "aten::threshold_backward", "ReluBackward0"},
+}
+
+
+def profile_group(name: str, scopes: list[str]) -> str:
+    """The group of one profiled op: the optimiser's whole step (and zero_grad) is one group, since
+    the update code cannot change what Adam does inside it; the others by op name."""
+    if any(scope.startswith("Optimizer.") for scope in scopes) or name.startswith("Optimizer."):
+        return "adam_step"
+    for group, names in PROFILE_GROUPS.items():
+        if name in names:
+            return group
+    return "other"
+
+
+def update_profile(dataset: Path, method: str, hidden: list[int], members: int, precision: str, updates: int,
+                   query_size: int = 500) -> dict:
+    """Fractions of one ensemble update's CPU time per group (matmuls, Adam, casts, ReLU, other) and
+    the ops that take most of it, from torch.profiler's self time over ``updates`` updates."""
+    from torch.profiler import ProfilerActivity, profile
+
+    config = build_run_config("metaworld", method, task="button-press-v3", dataset=dataset, seed=1,
+                              overrides={"network": {"hidden": hidden}, "data": {"query_size": query_size}})
+    _, segments = load_preference_data(config)
+    seeds = list(range(1, members + 1))
+    agent = make_agent(config, 39, 4, seeds)
+    sampler = PreferenceWindowSampler([segments] * members, 16, 16, seeds)
+    for i in range(3):  # warm-up: the first updates allocate Adam's state
+        with compute_precision(precision):
+            agent.update(sampler.sample(), i)
+    with profile(activities=[ProfilerActivity.CPU]) as prof:
+        for i in range(updates):
+            with compute_precision(precision):
+                agent.update(sampler.sample(), 3 + i)
+    groups: dict[str, float] = {}
+    ops: dict[str, float] = {}
+    for event in prof.events():
+        scopes, parent = [], event.cpu_parent
+        while parent is not None:
+            scopes.append(parent.name)
+            parent = parent.cpu_parent
+        group = profile_group(event.name, scopes)
+        groups[group] = groups.get(group, 0.0) + event.self_cpu_time_total
+        ops[event.name] = ops.get(event.name, 0.0) + event.self_cpu_time_total
+    total = sum(groups.values()) or 1.0
+    top = sorted(ops.items(), key=lambda kv: -kv[1])[:8]
+    return {"method": method, "arch": f"{len(hidden)}x{hidden[0]}", "members": members, "precision": precision,
+            "updates_profiled": updates,
+            "fraction_by_group": {g: groups.get(g, 0.0) / total for g in (*PROFILE_GROUPS, "adam_step", "other")},
+            "top_ops": [{"op": name, "fraction": t / total} for name, t in top]}
+
+
+# The issue's targets, each with the summary key it is judged on and the direction that meets it.
+TARGETS = {
+    "table6_paper_cpu_hours": ("<=", 16.0),
+    "table2_paper_cpu_hours": ("<=", 90.0),
+    "small_net_ensemble_speedup_vs_naive": (">=", 4.0),
+    "ipl_iql_3x256_speedup_vs_fp32_ensemble": (">=", 3.5),
+    "evaluator_speedup_vs_stock_env_step": (">=", 1.0),  # not slower on any task; sweep-into ≥ 1.5 separately
+    "peak_rss_mb": ("<=", 1024.0),
+}
+
+
+def target_report(summary: dict, sweep_into_evaluator_speedup: float) -> dict:
+    """Each target against its measurement: met or not, and by what factor it is missed (>1 = missed,
+    measured / target for a ceiling, target / measured for a floor)."""
+    checks = {key: (op, bound, summary[key]) for key, (op, bound) in TARGETS.items()}
+    checks["evaluator_speedup_on_sweep_into"] = (">=", 1.5, sweep_into_evaluator_speedup)
+    out = {}
+    for key, (op, bound, measured) in checks.items():
+        factor = measured / bound if op == "<=" else bound / measured
+        out[key] = {"target": f"{op} {bound:g}", "measured": measured, "met": factor <= 1.0,
+                    "missed_by_factor": max(1.0, factor)}
+    return out
+
+
 def evaluation_rate(task: str, episodes: int, steps: int, repeats: int = 5) -> dict:
     """Env steps per second, the median of ``repeats``: the evaluator as training uses it (pooled
     simulators, one batched policy call per step, metaworld's fast path where proven) against a bare
@@ -195,8 +277,9 @@ def peak_memory(dataset: Path, out_dir: Path) -> dict:
 
 def early_stop_fractions(runs_root: Path) -> dict[tuple[str, str], float]:
     """Env steps the published runs' evaluations took, as a fraction of full-length episodes, per
-    (task, method): what ending episodes at the first success saves. Measured at the quick scale,
-    where policies succeed less often than after the paper's 200k steps, so it errs on the costly side."""
+    (task, method): what ending episodes at the first success saves. The paper scale's own runs are the
+    measurement where published; the quick scale's policies succeed less often than after 200k steps,
+    so a quick-scale fraction errs on the costly side."""
     fractions: dict[tuple[str, str], list[float]] = {}
     for meta_path in sorted(runs_root.glob("*/*/*/*/q*/seed*/meta.json")):
         meta = json.loads(meta_path.read_text())
@@ -249,6 +332,8 @@ def main() -> None:
     parser.add_argument("--dataset", default=None,
                         help="a paper-scale MetaWorld dataset to reuse (default: generate one, ~3 minutes)")
     parser.add_argument("--eval-repeats", type=int, default=5, help="repeats per task of the evaluation rates")
+    parser.add_argument("--profile-updates", type=int, default=30,
+                        help="updates profiled per small-net setting (3x256: a fifth of it)")
     args = parser.parse_args()
     torch.set_num_threads(1)
 
@@ -276,13 +361,24 @@ def main() -> None:
             e = evals[task]
             print(f"evaluation {task}: evaluator {e['evaluator_env_steps_per_s']:.0f} vs stock env.step "
                   f"{e['stock_env_steps_per_s']:.0f} env-steps/s ({e['evaluator_speedup_vs_stock_env_step']:.2f}x)", flush=True)
-        fractions = early_stop_fractions(ROOT / "results" / "runs" / "quick")
+        # Paper-scale runs' own evaluations where published (the protocol projected), else the quick scale's.
+        quick_fractions = early_stop_fractions(ROOT / "results" / "runs" / "quick")
+        paper_fractions = early_stop_fractions(ROOT / "results" / "runs" / "paper")
+        fractions = {**quick_fractions, **paper_fractions}
         projected = projections(updates, evals, fractions)
         for table, p in projected.items():
             print(f"paper-scale {table}: naive {p['naive_cpu_hours']:.0f}, fp32 ensemble {p['fp32_cpu_hours']:.0f}, "
                   f"bf16 ensemble {p['bf16_cpu_hours']:.0f} CPU-hours", flush=True)
         memory = peak_memory(dataset, Path(tmp) / "run")
         print(f"peak RSS of one training job: {memory['peak_rss_mb']:.0f} MB", flush=True)
+        profiles = []
+        for method, hidden in (("ipl_awac", [64, 64]), ("mr_iql", [64, 64]), ("ipl_iql", [256, 256, 256])):
+            for precision in ("fp32", "bf16"):
+                prof = update_profile(dataset, method, hidden, args.members, precision,
+                                      updates=args.profile_updates if hidden[0] < 256 else max(3, args.profile_updates // 5))
+                profiles.append(prof)
+                shares = ", ".join(f"{g} {f:.0%}" for g, f in prof["fraction_by_group"].items())
+                print(f"profile {method:9s} {prof['arch']:6s} {precision}: {shares}", flush=True)
 
     default_precision = yaml.safe_load((ROOT / "ipl/configs/metaworld.yaml").read_text())["common"]["network"]["precision"]
     by_key = {(u["method"], u["arch"]): u for u in updates}
@@ -297,6 +393,10 @@ def main() -> None:
         "evaluator_speedup_vs_stock_env_step": min(evals[t]["evaluator_speedup_vs_stock_env_step"] for t in TABLE2_TASKS),
         "peak_rss_mb": memory["peak_rss_mb"],
     }
+    targets = target_report(summary, evals["sweep-into-v3"]["evaluator_speedup_vs_stock_env_step"])
+    for key, t in targets.items():
+        state = "met" if t["met"] else f"missed by {t['missed_by_factor']:.2f}x"
+        print(f"target {key} {t['target']}: measured {t['measured']:.2f}, {state}")
     report = {
         "measured_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "torch_threads": 1,
@@ -306,7 +406,10 @@ def main() -> None:
         "updates_wide": updates_wide,
         "small_net_ensemble_speedup_vs_naive_wide": min(u["speedup"] for u in updates_wide),
         "evaluation": evals, "early_stop_fraction": {f"{t} {m}": f for (t, m), f in sorted(fractions.items())},
-        "projected_paper_scale": projected, "memory": memory, "summary": summary,
+        "early_stop_fraction_scale": {f"{t} {m}": "paper" if (t, m) in paper_fractions else "quick"
+                                      for (t, m) in sorted(fractions)},
+        "projected_paper_scale": projected, "memory": memory, "profile": profiles, "targets": targets,
+        "summary": summary,
     }
     out = Path(args.out)
     atomic_write_text(out / "bench.json", json.dumps(report, indent=2) + "\n")
