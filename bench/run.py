@@ -212,7 +212,7 @@ def target_report(summary: dict, sweep_into_evaluator_speedup: float) -> dict:
     out = {}
     for key, (op, bound, measured) in checks.items():
         factor = measured / bound if op == "<=" else bound / measured
-        out[key] = {"target": f"{op} {bound:g}", "measured": measured, "met": factor <= 1.0,
+        out[key] = {"target": f"{'≤' if op == '<=' else '≥'} {bound:g}", "measured": measured, "met": factor <= 1.0,
                     "missed_by_factor": max(1.0, factor)}
     return out
 

@@ -39,7 +39,7 @@ def test_missed_targets_give_the_factor_in_the_direction_that_counts(bench):
     assert report["small_net_ensemble_speedup_vs_naive"]["missed_by_factor"] == pytest.approx(2.0)
     assert report["evaluator_speedup_on_sweep_into"]["missed_by_factor"] == pytest.approx(1.25)
     # Beating a target is "met" with factor 1, not a factor below 1.
-    assert report["peak_rss_mb"] == {"target": "<= 1024", "measured": 512.0, "met": True, "missed_by_factor": 1.0}
+    assert report["peak_rss_mb"] == {"target": "≤ 1024", "measured": 512.0, "met": True, "missed_by_factor": 1.0}
 
 
 def test_profile_groups_put_everything_inside_the_optimiser_step_in_one_group(bench):

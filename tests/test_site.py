@@ -459,6 +459,36 @@ def _benchmark_site(tmp_path, resources):
     return config, pages
 
 
+def test_provenance_page_shows_the_benchmarks_targets_and_profile(tmp_path):
+    import json
+
+    update = {"method": "ipl_awac", "arch": "2x64", "members": 5, "naive_ms_per_seed_step": 3.9,
+              "ensemble_ms_per_seed_step": 1.7, "ensemble_bf16_ms_per_seed_step": 1.7, "speedup": 2.3,
+              "bf16_speedup_vs_fp32_ensemble": 1.0, "fraction_of_fp32_matmul_rate": {"fp32": 0.6},
+              "fraction_of_bf16_matmul_rate": {"bf16": 0.1}}
+    groups = {"matmul": 0.27, "dtype_casts_and_copies": 0.2, "relu_forward_backward": 0.14, "adam_step": 0.3,
+              "other": 0.09}
+    bench = {"measured_utc": "2026-12-15T08:00:00+00:00", "default_precision": "fp32",
+             "machine": {"platform": "Linux", "cpu_count": 2, "load_average_at_end": [1.0, 1.0, 1.0]},
+             "members": {"paper_jobs": 5}, "updates": [update], "memory": {"job": "one job", "peak_rss_mb": 700},
+             "evaluation": {}, "projected_paper_scale": {},
+             "targets": {"table6_paper_cpu_hours": {"target": "≤ 16", "measured": 44.8, "met": False,
+                                                    "missed_by_factor": 2.8},
+                         "peak_rss_mb": {"target": "≤ 1024", "measured": 699.0, "met": True, "missed_by_factor": 1.0}},
+             "profile": [{"method": "ipl_iql", "arch": "3x256", "members": 5, "precision": "bf16",
+                          "fraction_by_group": groups, "top_ops": [{"op": "aten::bmm", "fraction": 0.19}]}]}
+    (tmp_path / "results/bench").mkdir(parents=True)
+    (tmp_path / "results/bench/bench.json").write_text(json.dumps(bench))
+    _benchmark_site(tmp_path, tmp_path / "no_resources")
+    page = (tmp_path / "site/provenance.md").read_text()
+    targets = page.split('id="bench-targets"')[1].split("</table>")[0]
+    assert "<td>table6_paper_cpu_hours</td>" in targets and "missed by 2.80×" in targets
+    assert '<tr><td>peak_rss_mb</td><td class="num">≤ 1024</td><td class="num">699.00</td><td>met</td></tr>' in targets
+    profile = page.split('id="bench-profile"')[1].split("</table>")[0]
+    assert "<td>ipl_iql</td><td>3x256</td><td>bf16</td>" in profile
+    assert ">27%<" in profile and ">30%<" in profile and "aten::bmm 19%" in profile
+
+
 def test_benchmark_artifacts_say_their_data_was_not_available(tmp_path):
     from ipl.plan import experiment_external_files, missing_external_files
 
