@@ -5,6 +5,7 @@ network:
   n_critics: 1
   log_std_min: -5.0
   log_std_max: 2.0
+  precision: fp32
 optim:
   lr: 0.0003
 algo:
