@@ -512,11 +512,14 @@ def test_table6_learning_curves_with_the_papers_marks(tmp_path):
 def test_t_band_is_the_verdicts_interval():
     from ipl.analysis import figures
 
-    # Seeds 0.2, 0.4, 0.6 (x100): mean 40, std (ddof 0) 16.33, SE 16.33 / √2, t(2) = 4.303.
-    low, high = figures._t_band([20.0, 40.0, 60.0])
-    assert (low + high) / 2 == pytest.approx(40.0)
-    assert high - 40.0 == pytest.approx(4.3026527 * np.std([20, 40, 60]) / np.sqrt(2))
+    # Seeds 0.4, 0.5, 0.6 (x100): mean 50, std (ddof 0) 8.165, SE 8.165 / √2, t(2) = 4.303: 50 ± 24.8.
+    low, high = figures._t_band([40.0, 50.0, 60.0])
+    assert (low + high) / 2 == pytest.approx(50.0)
+    assert high - 50.0 == pytest.approx(4.3026527 * np.std([40, 50, 60]) / np.sqrt(2))
     assert figures._t_band([30.0]) == (30.0, 30.0)
+    # Seeds 0, 0, 100: the interval 33.3 ± 4.303 · 47.14 / √2 = [-110, 177] is drawn as 0-100%.
+    assert figures._t_band([0.0, 0.0, 100.0]) == (0.0, 100.0)
+    assert figures._t_band([90.0, 100.0, 100.0])[1] == 100.0 and figures._t_band([90.0, 100.0, 100.0])[0] > 80
 
 
 def test_paper_versus_ours_chart_and_counts(tmp_path):

@@ -516,12 +516,14 @@ def _save_png(fig, out_png) -> Path:
 
 
 def _t_band(values) -> tuple[float, float]:
-    """95% t-interval of the seed mean (the verdict's interval); a point for fewer than 2 seeds."""
+    """95% t-interval of the seed mean (the verdict's interval), drawn within 0-100%: a success rate
+    cannot leave it, though the interval of 5 seeds far apart can; a point for fewer than 2 seeds."""
     values = np.asarray(values, dtype=float)
     mean = float(values.mean())
     if values.size < 2:
         return mean, mean
-    return mean_interval(mean, float(values.std()), values.size)
+    low, high = mean_interval(mean, float(values.std()), values.size)
+    return max(low, 0.0), min(high, 100.0)
 
 
 def _size_label(size) -> str:
