@@ -440,6 +440,44 @@ def test_status_fields_come_from_runs_and_benchmarks(tmp_path):
     assert "Evaluation stopped at the first success" in page and "Scale: quick" in page
 
 
+def test_table6_page_lists_the_paper_scale_cells_finished_so_far(tmp_path):
+    import yaml
+
+    from ipl.analysis.stats import CELL_STAT_COLUMNS
+    from ipl.plan import experiment_records
+    from ipl.site.render import render_site
+
+    repo = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    config["scale"] = "quick"
+    records = experiment_records(config, "table6", "quick")
+    cells = pd.DataFrame([{k: r[k] for k in ("task", "method", "arch", "query_size")} for r in records]).drop_duplicates()
+    for record in records:  # every quick run finished, so the page shows the quick table
+        folder = tmp_path / record["path"].rsplit("/", 1)[0]
+        folder.mkdir(parents=True)
+        (folder / "curve.csv").write_text("step,success_rate\n0,0.0\n")
+        (folder / "meta.json").write_text('{"git_revision": "0123456789abcdef"}')
+    for column in (*CELL_STAT_COLUMNS[1:], "paper_mean", "paper_std", "paper_source", "diff"):
+        cells[column] = float("nan")
+    # The paper-scale campaign so far: one cell of 48 has its 5 seeds, the rest none.
+    paper = cells.assign(scale="paper", n_seeds=float("nan"), verdict="no runs")
+    first = (paper["task"] == "drawer-open-v3") & (paper["method"] == "ipl_awac") & (paper["query_size"] == 500)
+    paper.loc[first, ["n_seeds", "paper_stat_mean", "verdict"]] = [5, 88.0, "inconclusive"]
+    for scale, table in (("quick", cells.assign(scale="quick", n_seeds=3, verdict="agrees")), ("paper", paper)):
+        (tmp_path / f"results/{scale}").mkdir(parents=True)
+        table.to_csv(tmp_path / f"results/{scale}/table6.csv", index=False)
+    shutil.copytree(repo / "workflow/resources", tmp_path / "workflow/resources")
+    render_site(tmp_path, config, repo / "workflow/templates", tmp_path / "site", tmp_path / "workflow/resources/discrepancies.yaml")
+    page = (tmp_path / "site/tables/table6.md").read_text()
+    section = page.split("## At the paper scale so far")[1].split("\n## ")[0]
+    assert "(1 of 48;" in section and "0 agree, 1 inconclusive, 0 differ" in section
+    assert section.count("<tr data-cell=") == 1 and 'data-cell="drawer-open-v3|ipl_awac|2x64|500"' in section
+    assert "### drawer-open-v3 (paper scale)" in section and "### button-press-v3" not in section
+    # The quick scale's own cells are still the page's main table.
+    assert "Scale: quick" in page
+    assert page.split("## At the paper scale so far")[1].count('<table class="ipl-table cells" data-table="table6">') == 4
+
+
 # ------------------------------------------------------------------------------------------------
 # The benchmark track without its data (fast, no DAG)
 

@@ -187,13 +187,30 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     data_sources = data_source_section(root, pages.common["config"], status["id"], status["scale"],
                                        status["artifact"].experiments)
     claims = _claims(root, status) if status["id"] == "table6" else []
+    other_scale_cells = _other_scale_cells(root, status)
     costs = _costs(root, pages.common["config"], status)
     datasets = _dataset_report(root, pages.common["config"], status) if status["id"] in ("table6", "table2") else None
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
                 claims=claims, claim_rule=CLAIM_RULE, costs=costs, dataset_report=datasets,
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
                 download=f"{status['id']}.csv", findings=load_findings(root, status["id"]),
-                data_sources=data_sources)
+                data_sources=data_sources, other_scale_cells=other_scale_cells)
+
+
+def _other_scale_cells(root: Path, status: dict) -> list[dict]:
+    """At each other scale with a table (the paper-scale campaign while it runs): its cells that have
+    finished runs, grouped by task, with their verdict counts."""
+    found = []
+    for scale in status["other_scales"]:
+        table = read_table(root, status["id"], scale)
+        if table is None or "n_seeds" not in table:
+            continue
+        done = table[table["n_seeds"].fillna(0) > 0]
+        if len(done):
+            rows = _cell_rows(done)
+            found.append({"scale": scale, "groups": _group_by_task(rows), "n_cells": len(done), "of": len(table),
+                          "counts_text": counts_text(verdict_counts(done["verdict"].astype(str)))})
+    return found
 
 
 def _claims(root: Path, status: dict) -> list[dict]:
