@@ -475,6 +475,10 @@ def test_table6_page_lists_the_paper_scale_cells_finished_so_far(tmp_path):
     assert "### drawer-open-v3 (paper scale)" in section and "### button-press-v3" not in section
     # The quick scale's own cells are still the page's main table.
     assert "Scale: quick" in page
+    # The home page's "Does it reproduce?" names the campaign's progress beside the quick verdicts.
+    home = (tmp_path / "site/index.md").read_text()
+    assert ("**[Table 6](tables/table6.md) at the paper scale, so far** (1 of 48 cells have their runs: "
+            "drawer-open-v3): 0 agree, 1 inconclusive, 0 differ.\n") in home
     assert page.split("## At the paper scale so far")[1].count('<table class="ipl-table cells" data-table="table6">') == 4
 
 

@@ -13,7 +13,8 @@ import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
 from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
-from ipl.analysis.tables import CLAIM_RULE, PRECISION_RULE, claim_summary, claim_table, precision_verdicts
+from ipl.analysis.tables import (ABOVE, BELOW, CLAIM_RULE, LEVEL, PRECISION_RULE, claim_summary, claim_table,
+                                 precision_verdicts)
 from ipl.cost import measured_against_projection
 
 from .artifacts import ABLATIONS, ARTIFACTS, FIGURE_CURVES, FIGURES, PICTURES_OF, SUITE_LABELS, at_scale
@@ -98,7 +99,8 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
     downloads, n_runs = copy_downloads(root, config, statuses, out_dir / "assets" / "downloads")
     pages = Pages(environment(templates), out_dir, _common_context(config, statuses, by_id, registry, built_utc))
 
-    pages.write("index.md", "index.md.j2", verdict_summary=_verdict_summary(statuses))
+    pages.write("index.md", "index.md.j2", verdict_summary=_verdict_summary(statuses),
+                campaigns=_campaign_summary(root, statuses))
     for table_id in ("table6", "table2", "controls"):
         _table_page(pages, root, by_id[table_id])
     for table_id in ("table4", "table5"):
@@ -166,6 +168,26 @@ def _copy_images(root: Path, status: dict, folder: Path) -> list[dict]:
                            "alt": f"{picture.alt} (at the {other} scale: the runs finished so far)",
                            "file": str(source.relative_to(root)), "partial": True})
     return images
+
+
+def _campaign_summary(root: Path, statuses: list[dict]) -> list[dict]:
+    """Per table with a campaign in progress at another scale (its cells finished so far): how many
+    cells have runs, their verdicts, and for Table 6 whether the paper's claim holds in them."""
+    found = []
+    for status in statuses:
+        if status["id"] not in ("table6", "table2"):
+            continue
+        for at in _other_scale_cells(root, status):
+            claims = []
+            if status["id"] == "table6":
+                table = claim_table(read_table(root, "table6", at["scale"]))
+                compared = table[table["ours_relation"].isin([ABOVE, LEVEL, BELOW])] if table is not None else []
+                claims = [{"relation": r, "n": int((compared["ours_relation"] == r).sum())}
+                          for r in (ABOVE, LEVEL, BELOW)] if len(compared) else []
+            found.append({"title": status["title"], "page": status["page"], "scale": at["scale"],
+                          "n_cells": at["n_cells"], "of": at["of"], "counts_text": at["counts_text"],
+                          "tasks": [task for task, _ in at["groups"]], "claims": claims})
+    return found
 
 
 def _verdict_summary(statuses: list[dict]) -> list[dict]:
