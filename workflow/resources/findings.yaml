@@ -74,6 +74,43 @@ findings:
         paper_mean: Paper (%)
         paper_std: Paper std
         verdict: Verdict
+  - id: drawer-open-ipl-awac-paper
+    page: table6
+    title: "Drawer-open IPL-AWAC at the paper's protocol, all four query sizes: the paper's numbers, from policies that do not stay there"
+    text: >-
+      All 20 drawer-open IPL-AWAC 2x64 runs (4 query sizes x 5 seeds, 200k steps, 20 evaluation episodes
+      every 2,500 steps; the table below is the measurement). With the paper's statistic, the best
+      checkpoint of the mean over seeds, every cell is close to the paper's: 88, 87, 85 and 95% at 500, 1,000,
+      2,000 and 4,000 queries against 89.8, 93.2, 99.5 and 95.5. The 4,000-query cell agrees (difference
+      -0.5, Welch interval -11 to +10); the other three are inconclusive, because our seeds spread more than
+      the paper's (at 2,000 queries one seed was at 25% when the other four were at 100%), and none differs.
+      Every one of the 20 runs reaches 100% at some checkpoint, the first successes come at 5-27.5k steps,
+      and none stays there: the mean over seeds at 200k is 47, 68, 55 and 70%. After first reaching 100%,
+      16 of the 20 runs fall back to 0% at a later evaluation, and 16 move by 80 points or more between two
+      evaluations 2,500 steps apart (far beyond the ±11-point sampling noise of 20 episodes at 50%): the
+      policy itself changes. So the paper's maximum-over-checkpoints statistic
+      picks a peak of an oscillating curve; the final-checkpoint column is the number a user who cannot pick
+      the checkpoint by its test success would get. The q500 cell was trained twice, at 84ea725 (with an
+      uncommitted results file) and at clean eb17de6: every column of the two runs' curves is bit-identical.
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: drawer-open-v3, method: ipl_awac}
+      require: [paper_stat_mean]
+      columns:
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        paper_stat_std: Std over seeds
+        paper_stat_step: At step
+        iqm: IQM there (%)
+        final_mean: Ours at 200k (%)
+        final_std: Std at 200k
+        paper_mean: Paper (%)
+        paper_std: Paper std
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
+        verdict: Verdict
   - id: sweep-into-data
     page: table6
     title: "Sweep-into's preference pairs rarely contain a success"
