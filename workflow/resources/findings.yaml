@@ -111,6 +111,34 @@ findings:
         diff_ci_low: Difference, 95% low
         diff_ci_high: Difference, 95% high
         verdict: Verdict
+  - id: drawer-open-mr-paper
+    page: table6
+    title: "Drawer-open MR at the paper's protocol: the 2x35 network never succeeds, the 2x64 one matches the paper at 1,000 queries"
+    text: >-
+      The MR cells finished so far (the table below is the measurement). MR 2x35 has 0% at every
+      evaluation of all 10 runs, at 500 and at 1,000 queries, over 200k steps; the paper reports 13.4 ± 13.9
+      and 12.6 ± 21.9, which its own seeds spread too widely for 5 of ours to call a difference
+      (inconclusive). MR 2x64 at 1,000 queries reaches 61 ± 39% (best checkpoint, 155k) against the paper's
+      57.1 ± 31.2; its seeds start late, the first successes at 45-112.5k steps, and two of the five never
+      pass 25%. Against IPL-AWAC the paper's ordering holds in the same cells as in the paper: IPL-AWAC is
+      above MR 2x35 at both query sizes, above MR 2x64 at 500 queries, and at 1,000 queries the two cannot
+      be told apart (+26, Welch -27 to +79; the paper's own difference, +36, is not significant either).
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: drawer-open-v3, method: mr_iql}
+      require: [paper_stat_mean]
+      columns:
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        paper_stat_std: Std over seeds
+        paper_stat_step: At step
+        final_mean: Ours at 200k (%)
+        paper_mean: Paper (%)
+        paper_std: Paper std
+        verdict: Verdict
   - id: sweep-into-data
     page: table6
     title: "Sweep-into's preference pairs rarely contain a success"
