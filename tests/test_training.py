@@ -149,7 +149,10 @@ def test_interrupt_ends_with_one_clear_line_and_keeps_the_checkpoint(sig, tiny_d
                "--set", "network.hidden=[32,32]", "--set", "data.query_size=100", "--set", "schedule.steps=100000",
                "--set", "schedule.eval_every=100", "--set", "schedule.checkpoint_every=100",
                "--set", "schedule.eval_episodes=1", "--set", "eval.max_episode_steps=10"]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # A shell that starts the test run in the background (nohup, &) makes its children ignore SIGINT;
+    # the job gets Ctrl-C's default handling back, as when it is started from a terminal.
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 120
     while time.time() < deadline and not (run_dir / "checkpoint.pt").exists():
         time.sleep(0.05)
