@@ -96,6 +96,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
     by_id = {s["id"]: s for s in statuses}
     for status in statuses:
         status["images"] = _copy_images(root, status, out_dir / FIGURE_ASSETS)
+        status["other_scale_cells"] = _other_scale_cells(root, status) if status["id"] in ("table6", "table2", "controls") else []
     downloads, n_runs = copy_downloads(root, config, statuses, out_dir / "assets" / "downloads")
     pages = Pages(environment(templates), out_dir, _common_context(config, statuses, by_id, registry, built_utc))
 
@@ -177,13 +178,13 @@ def _campaign_summary(root: Path, statuses: list[dict]) -> list[dict]:
     for status in statuses:
         if status["id"] not in ("table6", "table2"):
             continue
-        for at in _other_scale_cells(root, status):
+        for at in status["other_scale_cells"]:
             claims = []
             if status["id"] == "table6":
-                table = claim_table(read_table(root, "table6", at["scale"]))
-                compared = table[table["ours_relation"].isin([ABOVE, LEVEL, BELOW])] if table is not None else []
-                claims = [{"relation": r, "n": int((compared["ours_relation"] == r).sum())}
-                          for r in (ABOVE, LEVEL, BELOW)] if len(compared) else []
+                cells = claim_table(read_table(root, "table6", at["scale"]))
+                per_task = claim_summary(cells) if len(cells) else []
+                claims = [{"relation": r, "n": sum(task[f"ours_{r}"] for task in per_task)} for r in (ABOVE, LEVEL, BELOW)]
+                claims = claims if any(c["n"] for c in claims) else []
             found.append({"title": status["title"], "page": status["page"], "scale": at["scale"],
                           "n_cells": at["n_cells"], "of": at["of"], "counts_text": at["counts_text"],
                           "tasks": [task for task, _ in at["groups"]], "claims": claims})
@@ -209,14 +210,13 @@ def _table_page(pages: Pages, root: Path, status: dict) -> None:
     data_sources = data_source_section(root, pages.common["config"], status["id"], status["scale"],
                                        status["artifact"].experiments)
     claims = _claims(root, status) if status["id"] == "table6" else []
-    other_scale_cells = _other_scale_cells(root, status)
     costs = _costs(root, pages.common["config"], status)
     datasets = _dataset_report(root, pages.common["config"], status) if status["id"] in ("table6", "table2") else None
     pages.write(status["page"], "table.md.j2", status=status, rows=rows, groups=_group_by_task(rows),
                 claims=claims, claim_rule=CLAIM_RULE, costs=costs, dataset_report=datasets,
                 protocol=run_protocol(status["runs"]), has_paper=status["id"] != "controls",
                 download=f"{status['id']}.csv", findings=load_findings(root, status["id"]),
-                data_sources=data_sources, other_scale_cells=other_scale_cells)
+                data_sources=data_sources, other_scale_cells=status["other_scale_cells"])
 
 
 def _other_scale_cells(root: Path, status: dict) -> list[dict]:
