@@ -472,7 +472,8 @@ def test_table6_page_lists_the_paper_scale_cells_finished_so_far(tmp_path):
     section = page.split("## At the paper scale so far")[1].split("\n## ")[0]
     assert "(1 of 48;" in section and "0 agree, 1 inconclusive, 0 differ" in section
     assert section.count("<tr data-cell=") == 1 and 'data-cell="drawer-open-v3|ipl_awac|2x64|500"' in section
-    assert "### drawer-open-v3 (paper scale)" in section and "### button-press-v3" not in section
+    assert "### drawer-open-v3 (paper scale)\n\n1 of 12 cells: 0 agree, 1 inconclusive, 0 differ.\n" in section
+    assert "### button-press-v3" not in section
     # The quick scale's own cells are still the page's main table.
     assert "Scale: quick" in page
     # The home page's "Does it reproduce?" names the campaign's progress beside the quick verdicts.

@@ -230,8 +230,14 @@ def _other_scale_cells(root: Path, status: dict) -> list[dict]:
         done = table[table["n_seeds"].fillna(0) > 0]
         if len(done):
             rows = _cell_rows(done)
+            # Per task too: the campaign goes task by task, and each task's verdicts are reported when it is done.
+            of_task = table.groupby("task").size()
+            task_counts = {str(task): f"{len(cells)} of {of_task[task]} cells: "
+                           f"{counts_text(verdict_counts(cells['verdict'].astype(str)))}"
+                           for task, cells in done.groupby("task")}
             found.append({"scale": scale, "groups": _group_by_task(rows), "n_cells": len(done), "of": len(table),
-                          "counts_text": counts_text(verdict_counts(done["verdict"].astype(str)))})
+                          "counts_text": counts_text(verdict_counts(done["verdict"].astype(str))),
+                          "task_counts": task_counts})
     return found
 
 
