@@ -81,6 +81,16 @@ def _read_benchmark(path: Path) -> float | None:
         return None
 
 
+def _steps_benchmarked(job: Job, steps: int, root: Path) -> int:
+    """Training steps the job's benchmark file covers: a job resumed from a checkpoint is benchmarked
+    from the resume on (Snakemake times the invocation that finished it), so its earlier steps are not in it."""
+    try:
+        meta = json.loads((root / job.runs[0].run_dir / "meta.json").read_text())
+    except (OSError, ValueError):
+        return steps
+    return max(0, steps - int(meta.get("resumed_from_step") or 0))
+
+
 def _kind(job: Job) -> tuple:
     first = job.runs[0]
     return first.scale, first.task, first.method, first.arch
@@ -98,7 +108,7 @@ class CostModel:
         for job in plan_jobs(config, scale):
             if all(_finished(r.run_dir, root) for r in job.runs):
                 cpu = _read_benchmark(root / f"results/benchmarks/{scale}/train/{job.name}.tsv")
-                steps = self._schedule(job)["steps"]
+                steps = _steps_benchmarked(job, self._schedule(job)["steps"], root)
                 if cpu and steps:
                     self.measured.setdefault(_kind(job), cpu / (len(job.runs) * steps))
                 self._learn_eval_fraction(job)
@@ -171,14 +181,17 @@ def measured_against_projection(config: dict, scale: str, root: Path, experiment
         first = job.runs[0]
         row = rows.setdefault((first.task, first.method, first.arch), {
             "task": first.task, "method": first.method, "arch": first.arch, "jobs": 0, "runs": 0,
-            "measured_cpu_seconds": 0.0, "projected_cpu_seconds": 0.0, "unprojected_jobs": 0})
+            "measured_cpu_seconds": 0.0, "projected_cpu_seconds": 0.0, "unprojected_jobs": 0, "resumed_jobs": 0})
+        steps = model._schedule(job)["steps"]
+        benchmarked = _steps_benchmarked(job, steps, root)
         row["jobs"] += 1
         row["runs"] += len(job.runs)
+        row["resumed_jobs"] += benchmarked < steps
         row["measured_cpu_seconds"] += measured
         if projected is None:
             row["unprojected_jobs"] += 1
-        else:
-            row["projected_cpu_seconds"] += projected
+        else:  # a resumed job is set against the projection of the part its benchmark file timed
+            row["projected_cpu_seconds"] += projected * benchmarked / steps
     return list(rows.values())
 
 

@@ -86,6 +86,29 @@ def test_measured_cost_is_set_against_the_bench_projection(tmp_path):
     assert row["projected_cpu_seconds"] == pytest.approx(6 * 15.0 + 6 * 55.0)
 
 
+def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path):
+    """Snakemake benchmarks the invocation that finished a job: after a resume at step 5,000 of 15,000 its
+    file holds two thirds of the job, so both the measured rate and the projection it is set against say so."""
+    config = dict(CONFIG, scale="quick", group_size=6)
+    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
+                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
+    _bench(tmp_path, ms=1.0, env_rate=1000.0)
+    first, second = pending_jobs(config, ["table6"], tmp_path)
+    for run in first.runs:
+        folder = tmp_path / run.run_dir
+        folder.mkdir(parents=True)
+        (folder / "curve.csv").write_text("step,success_rate\n")
+        (folder / "meta.json").write_text(json.dumps({"eval_env_steps": 6 * 11 * 10 * 500, "resumed_from_step": 5000}))
+    bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
+    bench.parent.mkdir(parents=True)
+    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t600\t600.0\n")
+    [row] = measured_against_projection(config, "quick", tmp_path, "table6")
+    assert (row["jobs"], row["resumed_jobs"], row["measured_cpu_seconds"]) == (1, 1, 600.0)
+    assert row["projected_cpu_seconds"] == pytest.approx((6 * 15.0 + 6 * 55.0) * 2 / 3)
+    # 600 CPU-s for 6 runs x 10,000 steps: the next job of the kind is projected at the full job's 900.
+    assert CostModel(config, "quick", tmp_path).estimate(second).cpu_seconds == pytest.approx(900.0)
+
+
 def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):
     assert main(["results/table6.csv", "--config", "scale=paper", "--cores", "2", "--root", str(ROOT)]) == 0
     out = capsys.readouterr().out
