@@ -113,16 +113,19 @@ findings:
         verdict: Verdict
   - id: drawer-open-mr-paper
     page: table6
-    title: "Drawer-open MR at the paper's protocol: the 2x35 network never succeeds, the 2x64 one matches the paper at 1,000 queries"
+    title: "Drawer-open MR at the paper's protocol: the 2x35 network almost never succeeds, the 2x64 one is at the paper's numbers"
     text: >-
-      The MR cells finished so far (the table below is the measurement). MR 2x35 has 0% at every
-      evaluation of all 10 runs, at 500 and at 1,000 queries, over 200k steps; the paper reports 13.4 ± 13.9
-      and 12.6 ± 21.9, which its own seeds spread too widely for 5 of ours to call a difference
-      (inconclusive). MR 2x64 at 1,000 queries reaches 61 ± 39% (best checkpoint, 155k) against the paper's
-      57.1 ± 31.2; its seeds start late, the first successes at 45-112.5k steps, and two of the five never
-      pass 25%. Against IPL-AWAC the paper's ordering holds in the same cells as in the paper: IPL-AWAC is
-      above MR 2x35 at both query sizes, above MR 2x64 at 500 queries, and at 1,000 queries the two cannot
-      be told apart (+26, Welch -27 to +79; the paper's own difference, +36, is not significant either).
+      All 40 drawer-open MR runs (2 networks x 4 query sizes x 5 seeds, 200k steps; the table below is
+      the measurement). MR 2x35 has 0% at every evaluation of 19 of its 20 runs; the one exception (4,000
+      queries, seed 2) succeeds from 77.5k steps on and peaks at 70%, so that cell's best checkpoint is 14%.
+      The paper reports 13.4-18.4% with spreads of 13.9-25.6 over its 5 seeds, too wide for 5 of ours to
+      call any of the four cells a difference (inconclusive); taken together, 1 run in 20 against a paper
+      mean of about 15% suggests our 2x35 is somewhat weaker than the paper's, which this table cannot
+      settle. MR 2x64 is at the paper's numbers: 42, 61, 61 and 65% at 500, 1,000, 2,000 and 4,000 queries
+      against 13.4, 57.1, 54.5 and 78.8 (all inconclusive, with spreads of 32-39 points over our seeds).
+      Its runs start late, as the diagnosis above found (first successes at 45-122.5k steps), and 1 of its
+      20 runs never succeeds. The paper's finding that the wider network does better on drawer-open holds
+      in all four query sizes.
     evidence:
       file: results/paper/table6.csv
       command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
@@ -138,6 +141,40 @@ findings:
         final_mean: Ours at 200k (%)
         paper_mean: Paper (%)
         paper_std: Paper std
+        verdict: Verdict
+  - id: drawer-open-paper-complete
+    page: table6
+    title: "Drawer-open at the paper's protocol, complete: no cell differs, and IPL-AWAC is at or above MR in all eight comparisons"
+    text: >-
+      All 60 drawer-open runs of Table 6 at the paper's protocol (12 cells of 5 seeds, 200k steps,
+      trained at one clean revision, eb17de6, in fp32 with evaluation episodes ended at their first success;
+      the table below is the cells' verdicts, and the claim check above compares the methods). Verdicts: 1 cell
+      agrees (IPL-AWAC at 4,000 queries), 11 are inconclusive, none differs; with 5 seeds a side and
+      the spreads of both papers' seeds, most cells cannot be told from the paper's in either direction.
+      The paper's claim for this task is that IPL-AWAC 2x64 is at or above MR 2x64 and MR 2x35. It holds:
+      IPL-AWAC is above MR 2x35 at every query size (by 81-88 points) and above MR 2x64 at 500 queries
+      (+46); against MR 2x64 at 1,000, 2,000 and 4,000 queries it is 24-30 points higher, but the Welch
+      intervals include 0, so those three are level. The paper has the same eight comparisons as 7 above
+      and 1 level: our MR 2x64 is as good as the paper's and our IPL-AWAC seeds spread more, so three of
+      its "above" become "level" here, and none becomes "below". Cost: the 12 jobs took 9.5 CPU-hours
+      as measured by their benchmark files (two of them resumed from a checkpoint and are timed from the
+      resume on), 0.86x what bench/run.py projected for the same steps (IPL-AWAC 0.99x, MR 0.81-0.82x);
+      40-73 min wall-clock per job with both cores training.
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: drawer-open-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        paper_mean: Paper (%)
+        diff: Difference
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
         verdict: Verdict
   - id: sweep-into-data
     page: table6
