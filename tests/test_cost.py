@@ -65,30 +65,9 @@ def test_measured_job_of_the_same_kind_is_preferred(tmp_path):
     assert estimate.cpu_seconds == pytest.approx(900.0) and estimate.source.startswith("measured")
 
 
-def test_measured_cost_is_set_against_the_bench_projection(tmp_path):
-    """The site's "what it cost": a finished job's benchmark file beside bench.json's projection for it."""
-    config = dict(CONFIG, scale="quick", group_size=6)
-    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
-                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
-    _bench(tmp_path, ms=1.0, env_rate=1000.0)
-    first, _ = pending_jobs(config, ["table6"], tmp_path)
-    for run in first.runs:
-        folder = tmp_path / run.run_dir
-        folder.mkdir(parents=True)
-        (folder / "curve.csv").write_text("step,success_rate\n")
-        (folder / "meta.json").write_text(json.dumps({"eval_env_steps": 6 * 11 * 10 * 500}))  # full length
-    bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
-    bench.parent.mkdir(parents=True)
-    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t900\t900.0\n")
-    [row] = measured_against_projection(config, "quick", tmp_path, "table6")
-    # 6 runs x 15,000 steps x 1 ms + 6 runs x 11 evaluations x 10 episodes x 500 steps at 1,000 steps/s.
-    assert (row["jobs"], row["runs"], row["measured_cpu_seconds"]) == (1, 6, 900.0)
-    assert row["projected_cpu_seconds"] == pytest.approx(6 * 15.0 + 6 * 55.0)
-
-
-def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path):
-    """Snakemake benchmarks the invocation that finished a job: after a resume at step 5,000 of 15,000 its
-    file holds two thirds of the job, so both the measured rate and the projection it is set against say so."""
+def _one_finished_ipl_awac_job(tmp_path, meta: dict, cpu_seconds: float):
+    """Drawer-open IPL-AWAC 2x64 at the quick scale in two jobs of 6 runs; the first finished, with
+    this meta.json in each run and this CPU time in its benchmark file. Returns config and both jobs."""
     config = dict(CONFIG, scale="quick", group_size=6)
     config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
                                         "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
@@ -98,10 +77,27 @@ def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path
         folder = tmp_path / run.run_dir
         folder.mkdir(parents=True)
         (folder / "curve.csv").write_text("step,success_rate\n")
-        (folder / "meta.json").write_text(json.dumps({"eval_env_steps": 6 * 11 * 10 * 500, "resumed_from_step": 5000}))
+        (folder / "meta.json").write_text(json.dumps(meta))
     bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
     bench.parent.mkdir(parents=True)
-    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t600\t600.0\n")
+    bench.write_text(f"s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t900\t{cpu_seconds}\n")
+    return config, first, second
+
+
+def test_measured_cost_is_set_against_the_bench_projection(tmp_path):
+    """The site's "what it cost": a finished job's benchmark file beside bench.json's projection for it."""
+    config, _, _ = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 6 * 11 * 10 * 500}, 900.0)  # full length
+    [row] = measured_against_projection(config, "quick", tmp_path, "table6")
+    # 6 runs x 15,000 steps x 1 ms + 6 runs x 11 evaluations x 10 episodes x 500 steps at 1,000 steps/s.
+    assert (row["jobs"], row["runs"], row["measured_cpu_seconds"]) == (1, 6, 900.0)
+    assert row["projected_cpu_seconds"] == pytest.approx(6 * 15.0 + 6 * 55.0)
+
+
+def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path):
+    """Snakemake benchmarks the invocation that finished a job: after a resume at step 5,000 of 15,000 its
+    file holds two thirds of the job, so both the measured rate and the projection it is set against say so."""
+    meta = {"eval_env_steps": 6 * 11 * 10 * 500, "resumed_from_step": 5000}
+    config, _, second = _one_finished_ipl_awac_job(tmp_path, meta, 600.0)
     [row] = measured_against_projection(config, "quick", tmp_path, "table6")
     assert (row["jobs"], row["resumed_jobs"], row["measured_cpu_seconds"]) == (1, 1, 600.0)
     assert row["projected_cpu_seconds"] == pytest.approx((6 * 15.0 + 6 * 55.0) * 2 / 3)
