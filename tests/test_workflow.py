@@ -247,6 +247,14 @@ def test_bf16_runs_and_results_live_apart_from_fp32(tmp_path):
     assert "results/quick/table6.csv" not in text.replace("results/quick/bf16/", "")
 
 
+def test_official_variant_runs_and_results_live_apart_from_the_papers(tmp_path):
+    cwd = workdir_copy(tmp_path)
+    out = snakemake(cwd, "-n", "results/table6.csv", "--config", "scale=quick", "variant=official")
+    text = out.stdout + out.stderr
+    assert "results/quick/variant-official/table6.csv" in text and "/official/default/" in text
+    assert "results/quick/table6.csv" not in text.replace("results/quick/variant-official/", "")
+
+
 def test_a_job_asks_for_one_and_a_half_times_its_projected_time(tmp_path):
     """The runtime resource (SLURM's --time) follows the cost projection, never below the config's floor."""
     cwd = workdir_copy(tmp_path)

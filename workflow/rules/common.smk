@@ -67,10 +67,12 @@ def rerun_request(experiment):
 
 # Each scale's tables, curves and figures live in their own folder, so no run at one scale overwrites
 # or invalidates another's; results/<name> is a copy for the configured scale (rule current_scale).
-# Settings that change results get a subfolder of their own too (results/<scale>/official-data/,
-# results/<scale>/bf16/): a comparison run never replaces the published tables of the default setting.
+# Settings that change results get a subfolder of their own too (results/<scale>/variant-official/,
+# results/<scale>/official-data/, results/<scale>/bf16/): a comparison run never replaces the published
+# tables of the default setting (the paper's hyperparameters, regenerated data, fp32).
 SETTING = "/".join(
     part for part in (
+        f"variant-{config['variant']}" if config.get("variant", "paper") != "paper" else "",
         "official-data" if config.get("data_source", "regenerated") == "official" else "",
         config.get("precision", "fp32") if config.get("precision", "fp32") != "fp32" else "",
     ) if part
