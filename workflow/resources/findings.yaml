@@ -176,6 +176,43 @@ findings:
         diff_ci_low: Difference, 95% low
         diff_ci_high: Difference, 95% high
         verdict: Verdict
+  - id: sweep-into-paper
+    page: table6
+    title: "Sweep-into at the paper's protocol, 11 of 12 cells: one cell differs (MR 2x64 at 1,000 queries), and IPL-AWAC is at or above MR in every comparison so far"
+    text: >-
+      55 of sweep-into's 60 runs of Table 6 at the paper's protocol (11 cells of 5 seeds, 200k steps,
+      trained at the same clean revision as drawer-open, eb17de6, fp32, evaluation episodes ended at
+      their first success); MR 2x35 at 4,000 queries is still training. Verdicts: 3 cells agree, 7 are
+      inconclusive, 1 differs: MR 2x64 at 1,000 queries reaches 36% against the paper's 55.8%. We did not
+      run item 6's diagnostics for it, because the task as a whole does not differ markedly: the other
+      10 cells include the paper's value in their difference interval, and this cell's neighbours are
+      in line with the paper (MR 2x64 at 500 queries 40 vs 31.1, at 4,000 queries 58 vs 56.4). Our MR
+      2x64 stays at 36-40% from 500 to 2,000 queries and reaches the paper at 4,000, while the paper's
+      own row jumps from 31.1 to 55.8 between 500 and 1,000. With 11 cells each tested at 95%, one
+      false "differs" is about as likely as not (1 - 0.95^11 = 43%). The difference is reported as it
+      is. The paper's claim, IPL-AWAC 2x64 at or above MR 2x64 and MR 2x35, holds in the 7 comparisons
+      that can be made so far (the claim check above): above MR 2x64 at 1,000 and 2,000 queries and
+      above MR 2x35 at 2,000; level in the other four; below in none (the paper: 3 above, 4 level on the
+      same seven). Cost: 8.6 CPU-hours as measured by the 11 jobs' benchmark files (four of them were
+      resumed from a checkpoint and are timed from the resume on), 0.96x what bench/run.py projected
+      for the same steps (IPL-AWAC 1.19x, MR 2x35 0.89x, MR 2x64 0.87x); 50-67 min wall-clock per job
+      with both cores training.
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: sweep-into-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        paper_mean: Paper (%)
+        diff: Difference
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
+        verdict: Verdict
   - id: sweep-into-data
     page: table6
     title: "Sweep-into's preference pairs rarely contain a success"
