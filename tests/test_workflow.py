@@ -253,6 +253,9 @@ def test_official_variant_runs_and_results_live_apart_from_the_papers(tmp_path):
     text = out.stdout + out.stderr
     assert "results/quick/variant-official/table6.csv" in text and "/official/default/" in text
     assert "results/quick/table6.csv" not in text.replace("results/quick/variant-official/", "")
+    # its aggregation logs too: the default setting's logs stay those of the default's tables
+    assert "results/logs/quick/variant-official/aggregate/table6.log" in text
+    assert "results/logs/quick/aggregate/" not in text
 
 
 def test_a_job_asks_for_one_and_a_half_times_its_projected_time(tmp_path):

@@ -13,7 +13,7 @@ rule curves:
     params:
         records=lambda wc: records_json(wc.experiment),
     log:
-        f"results/logs/{SCALE}/aggregate/curves_{{experiment}}.log",
+        f"{LOGS}/aggregate/curves_{{experiment}}.log",
     script:
         "../scripts/collect_curves.py"
 
@@ -27,7 +27,7 @@ rule table6:
     params:
         table="table6",
     log:
-        f"results/logs/{SCALE}/aggregate/table6.log",
+        f"{LOGS}/aggregate/table6.log",
     script:
         "../scripts/make_table.py"
 
@@ -41,7 +41,7 @@ rule table2:
     params:
         table="table2",
     log:
-        f"results/logs/{SCALE}/aggregate/table2.log",
+        f"{LOGS}/aggregate/table2.log",
     script:
         "../scripts/make_table.py"
 
@@ -55,7 +55,7 @@ rule table1:
     params:
         table="table1",
     log:
-        f"results/logs/{SCALE}/aggregate/table1.log",
+        f"{LOGS}/aggregate/table1.log",
     script:
         "../scripts/make_table.py"
 
@@ -74,7 +74,7 @@ rule table1_benchmark:
     params:
         table=lambda wc: f"table1_{wc.benchmark}",
     log:
-        f"results/logs/{SCALE}/aggregate/table1_{{benchmark}}.log",
+        f"{LOGS}/aggregate/table1_{{benchmark}}.log",
     script:
         "../scripts/make_table.py"
 
@@ -87,7 +87,7 @@ rule controls_table:
     params:
         table="controls",
     log:
-        f"results/logs/{SCALE}/aggregate/controls.log",
+        f"{LOGS}/aggregate/controls.log",
     script:
         "../scripts/make_table.py"
 
@@ -102,7 +102,7 @@ rule precision_table:
     params:
         table="precision_check",
     log:
-        f"results/logs/{SCALE}/aggregate/precision_check.log",
+        f"{LOGS}/aggregate/precision_check.log",
     script:
         "../scripts/make_table.py"
 
@@ -117,7 +117,7 @@ rule ablation_table:
     params:
         table=lambda wc: "ablation_" + wc.param,
     log:
-        f"results/logs/{SCALE}/aggregate/fig6_{{param}}.log",
+        f"{LOGS}/aggregate/fig6_{{param}}.log",
     script:
         "../scripts/make_table.py"
 

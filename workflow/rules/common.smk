@@ -78,6 +78,7 @@ SETTING = "/".join(
     ) if part
 )
 OUT = f"results/{SCALE}" + (f"/{SETTING}" if SETTING else "")
+LOGS = f"results/logs/{SCALE}" + (f"/{SETTING}" if SETTING else "")  # so a comparison run keeps the default's logs
 
 
 def job_inputs(job):

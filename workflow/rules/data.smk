@@ -56,6 +56,6 @@ rule data_report:
     params:
         query_sizes=DATA_REPORT_QUERY_SIZES,
     log:
-        f"results/logs/{SCALE}/aggregate/data_report.log",
+        f"{LOGS}/aggregate/data_report.log",
     script:
         "../scripts/data_report.py"

@@ -13,7 +13,7 @@ rule fig3:
         png=f"{OUT}/fig3.png",
         pdf=f"{OUT}/fig3.pdf",
     log:
-        f"results/logs/{SCALE}/figures/fig3.log",
+        f"{LOGS}/figures/fig3.log",
     script:
         "../scripts/make_figure.py"
 
@@ -25,7 +25,7 @@ rule fig4:
         png=f"{OUT}/fig4.png",
         pdf=f"{OUT}/fig4.pdf",
     log:
-        f"results/logs/{SCALE}/figures/fig4.log",
+        f"{LOGS}/figures/fig4.log",
     script:
         "../scripts/make_figure.py"
 
@@ -37,7 +37,7 @@ rule fig5:
         png=f"{OUT}/fig5.png",
         pdf=f"{OUT}/fig5.pdf",
     log:
-        f"results/logs/{SCALE}/figures/fig5.log",
+        f"{LOGS}/figures/fig5.log",
     script:
         "../scripts/make_figure.py"
 
@@ -52,7 +52,7 @@ rule fig6:
         png=f"{OUT}/fig6.png",
         pdf=f"{OUT}/fig6.pdf",
     log:
-        f"results/logs/{SCALE}/figures/fig6.log",
+        f"{LOGS}/figures/fig6.log",
     script:
         "../scripts/make_figure.py"
 
@@ -65,7 +65,7 @@ rule fig6_metaworld:
         png=f"{OUT}/fig6_metaworld.png",
         pdf=f"{OUT}/fig6_metaworld.pdf",
     log:
-        f"results/logs/{SCALE}/figures/fig6_metaworld.log",
+        f"{LOGS}/figures/fig6_metaworld.log",
     script:
         "../scripts/make_figure.py"
 
@@ -154,7 +154,7 @@ rule picture:
         scale=SCALE,
         folder=OUT,
     log:
-        f"results/logs/{SCALE}/figures/{{picture}}.log",
+        f"{LOGS}/figures/{{picture}}.log",
     localrule: True
     script:
         "../scripts/make_picture.py"
