@@ -820,3 +820,11 @@ def test_published_lambda_sweep_is_drawn_alone(published_quick):
     assert "Partial: drawn from the runs that exist" in page
     home = (out / "index.md").read_text()
     assert "partial" in home.split('<tr data-artifact="fig6_metaworld">')[1].split("</tr>")[0]
+
+
+def test_published_findings_tables_escape_their_cells(published_quick):
+    """A finding's data file may hold '<' or '&' (a threshold, a formula): the page escapes them."""
+    _repo, out = published_quick
+    page = (out / "tables/table6.md").read_text()
+    table = page[page.index('data-finding="metaworld-v2-v3"'):].split("</table>")[0]
+    assert "x-y &lt;= 0.05" in table and "x-y <= 0.05" not in table

@@ -257,3 +257,23 @@ findings:
         episode_success_pct: Episodes with a success (%)
         step_success_pct: Steps flagged successful (%)
         mean_return: Mean return
+  - id: metaworld-v2-v3
+    page: table6
+    title: "MetaWorld v3 against the paper's v2: the same tasks, different physics"
+    text: >-
+      Item 6's environment check, for the four Table 6 tasks. We read both versions' source: v2 in
+      Farama-Foundation/Metaworld (rlworkgroup/metaworld, renamed; the official code installs its master
+      branch with mujoco-py, without pinning a commit) at the commits the table names, and the metaworld 3.1.1
+      that this suite installs. The tasks are unchanged: every success test, reward, start and goal range,
+      episode length and scripted expert is the same, so a v3 success rate measures the same thing as the
+      paper's. What changed is the physics: MuJoCo 3.3 instead of 2.1, and the constraint that drags the
+      hand after its target was retuned (torque scale 1 to 5) to make up for MuJoCo 3's change to such
+      constraints. The data recipe of Appendix C runs the same experts with action noise and other tasks'
+      experts, so the datasets can differ from the paper's through the physics alone, most on sweep-into,
+      whose expert drags the cube while gripping it, the most contact-dependent of the four. We did not run
+      v2: it needs mujoco-py and MuJoCo 2.1, which this suite does not install. The paper's own released v2
+      datasets (`data_source: official`, tabled to results/paper/official-data/) separate the data's part
+      from the evaluation's for users who can fetch them; this machine cannot. The table is the reference
+      file (a reading of the source, not a measurement), with the file and commit of every row.
+    evidence:
+      file: workflow/resources/metaworld_v2_v3.csv
