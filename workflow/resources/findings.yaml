@@ -178,25 +178,28 @@ findings:
         verdict: Verdict
   - id: sweep-into-paper
     page: table6
-    title: "Sweep-into at the paper's protocol, 11 of 12 cells: one cell differs (MR 2x64 at 1,000 queries), and IPL-AWAC is at or above MR in every comparison so far"
+    title: "Sweep-into at the paper's protocol, complete: two cells differ, in opposite directions, and IPL-AWAC is at or above MR in all eight comparisons"
     text: >-
-      55 of sweep-into's 60 runs of Table 6 at the paper's protocol (11 cells of 5 seeds, 200k steps,
+      All 60 sweep-into runs of Table 6 at the paper's protocol (12 cells of 5 seeds, 200k steps,
       trained at the same clean revision as drawer-open, eb17de6, fp32, evaluation episodes ended at
-      their first success); MR 2x35 at 4,000 queries is still training. Verdicts: 3 cells agree, 7 are
-      inconclusive, 1 differs: MR 2x64 at 1,000 queries reaches 36% against the paper's 55.8%. We did not
-      run item 6's diagnostics for it, because the task as a whole does not differ markedly: the other
-      10 cells include the paper's value in their difference interval, and this cell's neighbours are
-      in line with the paper (MR 2x64 at 500 queries 40 vs 31.1, at 4,000 queries 58 vs 56.4). Our MR
-      2x64 stays at 36-40% from 500 to 2,000 queries and reaches the paper at 4,000, while the paper's
-      own row jumps from 31.1 to 55.8 between 500 and 1,000. With 11 cells each tested at 95%, one
-      false "differs" is about as likely as not (1 - 0.95^11 = 43%). The difference is reported as it
-      is. The paper's claim, IPL-AWAC 2x64 at or above MR 2x64 and MR 2x35, holds in the 7 comparisons
-      that can be made so far (the claim check above): above MR 2x64 at 1,000 and 2,000 queries and
-      above MR 2x35 at 2,000; level in the other four; below in none (the paper: 3 above, 4 level on the
-      same seven). Cost: 8.6 CPU-hours as measured by the 11 jobs' benchmark files (four of them were
-      resumed from a checkpoint and are timed from the resume on), 0.96x what bench/run.py projected
-      for the same steps (IPL-AWAC 1.19x, MR 2x35 0.89x, MR 2x64 0.87x); 50-67 min wall-clock per job
-      with both cores training.
+      their first success). Verdicts: 3 cells agree (MR 2x35 at 500 queries, MR 2x64 at 4,000, IPL-AWAC at
+      500), 7 are inconclusive, 2 differ, one in each direction: MR 2x64 at 1,000 queries is below the
+      paper (36% against 55.8%) and MR 2x35 at 4,000 queries is above it (47% against 35.9%). Across the 12
+      cells our values are 2.5 points below the paper's on average, and the 10 other cells include the
+      paper's value in their difference interval. Our MR 2x64 stays at 36-40% from 500 to 2,000 queries and
+      reaches the paper at 4,000, while the paper's own row jumps from 31.1 to 55.8 between 500 and 1,000;
+      our MR 2x35 rises to 47% at 4,000 where the paper's falls to 35.9. With 12 cells each tested at 95%,
+      two or more false "differs" have a 12% chance (1 - 0.95^12 - 12 x 0.05 x 0.95^11). Two differing cells
+      met the rule we set after the first one (investigate a task that differs in more than one cell), so
+      item 6's three checks were made on sweep-into (the entries below: its data, the official code's
+      hyperparameters on the two cells, MetaWorld v3 against v2); none explains them away. The
+      paper's claim, IPL-AWAC 2x64 at or above MR 2x64 and MR 2x35, holds in all 8 comparisons (the claim
+      check above): above MR 2x64 at 1,000 and 2,000 queries and above MR 2x35 at 2,000; level in the other
+      five; below in none. The paper has the same eight as 3 above (MR 2x35 at 1,000, 2,000 and 4,000) and
+      5 level. Cost: 8.8 CPU-hours as measured by the 12 jobs' benchmark files (five of them were resumed
+      from a checkpoint and are timed from the resume on), 0.96x what bench/run.py projected for the same
+      steps (IPL-AWAC 1.19x, MR 2x35 0.89x, MR 2x64 0.87x); 50-67 min wall-clock per whole job with both
+      cores training.
     evidence:
       file: results/paper/table6.csv
       command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
@@ -208,6 +211,42 @@ findings:
         query_size: Queries
         n_seeds: Seeds
         paper_stat_mean: Ours, best checkpoint (%)
+        paper_mean: Paper (%)
+        diff: Difference
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
+        verdict: Verdict
+  - id: sweep-into-official-variant
+    page: table6
+    title: "Sweep-into with the official code's hyperparameters: the two differing cells move by 3 and 5 points, and MR 2x64 at 1,000 queries still differs"
+    text: >-
+      Item 6's hyperparameter check, run on sweep-into's two differing cells rather than at 500 and 4,000
+      queries for every method, because the question is whether the official code's values explain those
+      cells, and no IPL-AWAC cell differs. The official variant (`--config variant=official`; for MR it
+      changes only β, 4 to 3, and the expectile, 0.7 to 0.75) trained the same 5 seeds on the same dataset
+      at the same clean revision (eb17de6), and its table is kept apart from the published one
+      (results/paper/variant-official/). MR 2x64 at 1,000 queries reaches 39% (the paper's variant here:
+      36%), still below the paper's 55.8% with an interval that excludes 0: the shortfall is not the
+      paper-versus-code hyperparameters. MR 2x35 at 4,000 queries reaches 42% (the paper's variant: 47%),
+      now inconclusive against the paper's 35.9% because its seeds spread more (16 against 7 points); the
+      two variants are within each other's spread, so this cell's excess is not the hyperparameters either.
+      Both remain reported as measured. With the data check (the data report's entry below: sweep-into's
+      pairs rarely contain a success) and the environment check (v3's physics, not its task definitions,
+      differ from v2), what is left untested is the paper's own v2 data, which needs the released files
+      (`data_source: official`). Cost: 2.2 CPU-hours (3,458 and 4,494 CPU-s by the jobs' benchmark files).
+    evidence:
+      file: results/paper/variant-official/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper variant=official finished_only=True
+      where: {task: sweep-into-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Official variant, best checkpoint (%)
+        paper_stat_std: Std
+        final_mean: At 200k (%)
         paper_mean: Paper (%)
         diff: Difference
         diff_ci_low: Difference, 95% low
