@@ -172,7 +172,7 @@ def _compare_with_paper(
     merged = merged.drop(columns="_paper_order").reset_index(drop=True)
 
     merged["scale"] = resolved_scale
-    merged["n_seeds"] = merged["n_seeds"].fillna(0).astype("Int64")
+    merged["n_seeds"] = pd.to_numeric(merged["n_seeds"]).fillna(0).astype("Int64")  # object when ours is empty
     merged["paper_source"] = merged["paper_source"].fillna("")
     merged = _with_comparison(merged, "paper_stat_mean", "paper_stat_std")
     columns = CELL_KEYS + ["scale"] + list(CELL_STAT_COLUMNS)
@@ -322,7 +322,7 @@ def table1(
 
     merged["scale"] = resolved_scale
     merged["metric"] = merged["benchmark"].map(BENCHMARK_METRICS)
-    merged["n_seeds"] = merged["n_seeds"].fillna(0).astype("Int64")
+    merged["n_seeds"] = pd.to_numeric(merged["n_seeds"]).fillna(0).astype("Int64")  # object when ours is empty
     for col in ("final_step", "last_k", "last_k_first_step"):
         merged[col] = pd.to_numeric(merged[col]).astype("Int64")
     merged["paper_source"] = merged["paper_source"].fillna("")
