@@ -275,6 +275,30 @@ findings:
         tie_pct: Ties (%)
         segments_with_success_pct: Segments with a success (%)
         pairs_with_one_success_pct: Pairs with exactly one successful segment (%)
+  - id: button-press-data
+    page: table6
+    title: "Button-press's preference pairs often contain a success, and its expert succeeds early"
+    text: >-
+      Item 6's data check for button-press, from the data report (the table here is its button-press rows).
+      The expert block succeeds in all 100 of its episodes and is flagged successful on 82% of its steps:
+      the button is pressed early in an episode and stays pressed. So about 30% of the 25-step segments in
+      the first q pairs contain a success and 41-42% of the pairs have exactly one successful segment, the
+      most of the four Table 6 tasks with plate-slide and five times sweep-into's share. Labels are
+      balanced (51% / 49% at 4,000 queries, no ties). Success is a frequent and clear signal in these
+      pairs, at every query size, which fits the button-press cells that come out above the paper: a method
+      has an easy target here. Whether the paper's v2 data were as rich in successes is not known from the
+      paper; its released files (`data_source: official`) would tell.
+    evidence:
+      file: results/paper/data_labels.csv
+      command: snakemake --cores 2 results/paper/data_blocks.csv --config scale=paper
+      where: {task: button-press-v3}
+      columns:
+        query_size: Queries
+        prefer_second_pct: Prefer the 2nd (%)
+        prefer_first_pct: Prefer the 1st (%)
+        tie_pct: Ties (%)
+        segments_with_success_pct: Segments with a success (%)
+        pairs_with_one_success_pct: Pairs with exactly one successful segment (%)
   - id: assembly-data
     page: table2
     title: "Assembly: the scripted expert itself seldom succeeds in MetaWorld v3"
