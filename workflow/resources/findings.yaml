@@ -252,6 +252,52 @@ findings:
         diff_ci_low: Difference, 95% low
         diff_ci_high: Difference, 95% high
         verdict: Verdict
+  - id: button-press-paper
+    page: table6
+    title: "Button-press at the paper's protocol, complete: seven cells differ, all above the paper, and IPL-AWAC is level with MR in all eight comparisons"
+    text: >-
+      All 60 button-press runs of Table 6 at the paper's protocol (12 cells of 5 seeds, 200k steps,
+      trained at the same clean revision as drawer-open and sweep-into, eb17de6, fp32, evaluation episodes
+      ended at their first success). Verdicts: 2 cells agree (MR 2x35 and IPL-AWAC at 4,000 queries), 3 are
+      inconclusive (MR 2x35 at 2,000, IPL-AWAC at 1,000 and 2,000), 7 differ, every one above the paper:
+      MR 2x35 at 500 and 1,000 queries (91% and 100% against 73.9% and 86.8%), MR 2x64 at all four query
+      sizes (95% and 100%, 100%, 100% against 54.2%, 42.6%, 67.1%, 43.4%) and IPL-AWAC at 500 (100% against
+      65.8%). No cell is below the paper; across the 12 our values are 25.6 points above it on average. At
+      the best checkpoint all three methods reach 100% from 1,000 queries on, and at 200k steps they are
+      92-100% from 1,000 on too, so on our v3 data the task is close to solved by every method: the
+      paper's MR 2x64 row, which goes down and up between 43% and 67% with query size, is not reproduced.
+      Seven differing cells of 12 are far more than chance gives (two or more have a 12% chance at 95%),
+      so item 6's checks apply: the data check (the entry below: success is a frequent, clear signal in
+      button-press's pairs, 41-42% of them have exactly one successful segment) and the environment check
+      (MetaWorld v3 against v2, further below) are made; the hyperparameter check, the official variant on
+      the cells that differ at 500 queries (the only query size where all three methods' cells differ),
+      is the campaign's next piece and is not run yet. The paper's claim, IPL-AWAC 2x64 at or above MR
+      2x64 and MR 2x35, holds in all 8 comparisons (the claim check above): all 8 are level, none below,
+      because all three methods are at or near the ceiling; the paper has the same eight as 1 above (MR
+      2x64 at 4,000 queries) and 7 level. Cost: 12.9 CPU-hours as measured by the 12 jobs' benchmark files
+      (two of them resumed from a checkpoint and are timed from the resume on), 1.34x what bench/run.py
+      projected for the same steps, because the pieces ran on three CPU types: the 8 jobs on the Xeon the
+      projection was measured on took 6.0 CPU-hours, 0.98x their projection (IPL-AWAC 1.13-1.20x, MR
+      0.86-0.99x); MR 2x35 and IPL-AWAC at 4,000 queries, on a Zen 1 EPYC, 2.27x and 3.33x; MR 2x64 at 2,000
+      and 4,000 queries, on a Zen 4 EPYC, 1.47x each (5,798 and 5,802 CPU-s, 100 min wall-clock per job with
+      both cores training).
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: button-press-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        final_mean: At 200k (%)
+        paper_mean: Paper (%)
+        diff: Difference
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
+        verdict: Verdict
   - id: sweep-into-data
     page: table6
     title: "Sweep-into's preference pairs rarely contain a success"
