@@ -99,9 +99,30 @@ def peak_rss_mb() -> float:
     return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
 
 
+def cpu_description(cpuinfo: str) -> dict:
+    """The CPU a run trained on, from /proc/cpuinfo's first processor: its name, family and model (a
+    virtual machine may name only the vendor, "AMD EPYC", so the family and model tell its generation) and
+    the widest vector instruction set. Training speed, and fp32 rounding, depend on these."""
+    fields: dict[str, str] = {}
+    for line in cpuinfo.split("\n\n")[0].splitlines():
+        key, _, value = line.partition(":")
+        fields.setdefault(key.strip(), value.strip())
+    flags = set(fields.get("flags", "").split())
+    vector = next((name for flag, name in (("avx512f", "avx512"), ("avx2", "avx2"), ("avx", "avx")) if flag in flags), None)
+    if vector and "amx_bf16" in flags:
+        vector += "+amx"
+    return {"cpu_model": fields.get("model name"), "cpu_family": fields.get("cpu family"),
+            "cpu_model_number": fields.get("model"), "cpu_vector": vector}
+
+
 def machine_info() -> dict:
-    return {
+    info = {
         "platform": platform.platform(),
         "processor": platform.processor() or platform.machine(),
         "cpu_count": os.cpu_count(),
     }
+    try:
+        info.update(cpu_description(Path("/proc/cpuinfo").read_text()))
+    except OSError:  # not Linux: the platform string is all there is
+        pass
+    return info

@@ -828,3 +828,19 @@ def test_published_findings_tables_escape_their_cells(published_quick):
     page = (out / "tables/table6.md").read_text()
     table = page[page.index('data-finding="metaworld-v2-v3"'):].split("</table>")[0]
     assert "x-y &lt;= 0.05" in table and "x-y <= 0.05" not in table
+
+
+def test_provenance_page_names_the_cpu_each_run_trained_on(tmp_path):
+    """Runs record their CPU's family, model and vector unit; older runs without them say so."""
+    import json
+
+    cpu = {"cpu_model": "AMD EPYC", "cpu_family": "25", "cpu_model_number": "17", "cpu_vector": "avx512"}
+    for seed, machine in ((1, {"platform": "Linux-a", "cpu_count": 2, **cpu}), (2, {"platform": "Linux-b", "cpu_count": 2})):
+        run = tmp_path / f"results/runs/smoke/drawer-open-v3/ipl_awac-2x64/paper/default/q500/seed{seed}"
+        run.mkdir(parents=True)
+        (run / "meta.json").write_text(json.dumps({"host": "vm", "threads": 1, "machine": machine}))
+        (run / "curve.csv").write_text("step,success_rate\n0,0.0\n")
+    _benchmark_site(tmp_path, tmp_path / "no_resources")
+    machines = (tmp_path / "site/provenance.md").read_text().split('id="machines"')[1].split("</table>")[0]
+    assert "<td>Linux-a</td><td>—</td><td>AMD EPYC, family 25, model 17, avx512</td>" in machines
+    assert "<td>Linux-b</td><td>—</td><td>— (not recorded before this field)</td>" in machines

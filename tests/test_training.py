@@ -194,6 +194,18 @@ def test_replay_refuses_a_different_dataset(tiny_dataset, tmp_path, capsys):
     assert code == 2 and "SHA-256" in capsys.readouterr().err and not (tmp_path / "r").exists()
 
 
+def test_cpu_description_names_the_generation_and_vector_width():
+    """A VM that names only the vendor still records family, model and the widest vector unit."""
+    from ipl.utils import cpu_description
+
+    first = "processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 23\nmodel\t\t: 1\nmodel name\t: AMD EPYC\nflags\t\t: fpu avx avx2 fma\n"
+    second = "processor\t: 1\nmodel name\t: other\nflags\t\t: avx512f\n"
+    assert cpu_description(first + "\n" + second) == {
+        "cpu_model": "AMD EPYC", "cpu_family": "23", "cpu_model_number": "1", "cpu_vector": "avx2"}
+    xeon = "model name\t: Intel(R) Xeon(R) Platinum\ncpu family\t: 6\nmodel\t\t: 143\nflags\t\t: avx2 avx512f amx_bf16\n"
+    assert cpu_description(xeon)["cpu_vector"] == "avx512+amx"
+    assert cpu_description("") == {"cpu_model": None, "cpu_family": None, "cpu_model_number": None, "cpu_vector": None}
+
 def test_revision_is_dirty_for_code_edits_not_for_pipeline_outputs(tmp_path):
     """A run that rewrites a committed result (e.g. a dataset's benchmark file) still ran clean code."""
     from ipl.utils import git_revision

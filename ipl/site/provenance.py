@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from ipl.utils import machine_info
+
 from .artifacts import RESULT_TABLES
 from .evidence import best_located
 
@@ -33,7 +35,7 @@ def versions(statuses: list[dict]) -> dict:
         "training": [(json.loads(v), n) for v, n in version_sets.most_common()],
         "machines": [(json.loads(m), n) for m, n in machines.most_common()],
         "build": build,
-        "build_machine": {"platform": platform.platform(), "processor": platform.processor() or platform.machine()},
+        "build_machine": machine_info(),
     }
 
 
