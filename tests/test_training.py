@@ -206,6 +206,7 @@ def test_cpu_description_names_the_generation_and_vector_width():
     assert cpu_description(xeon)["cpu_vector"] == "avx512+amx"
     assert cpu_description("") == {"cpu_model": None, "cpu_family": None, "cpu_model_number": None, "cpu_vector": None}
 
+
 def test_revision_is_dirty_for_code_edits_not_for_pipeline_outputs(tmp_path):
     """A run that rewrites a committed result (e.g. a dataset's benchmark file) still ran clean code."""
     from ipl.utils import git_revision
