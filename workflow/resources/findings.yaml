@@ -271,7 +271,7 @@ findings:
       button-press's pairs, 41-42% of them have exactly one successful segment) and the environment check
       (MetaWorld v3 against v2, further below) are made; the hyperparameter check, the official variant on
       the cells that differ at 500 queries (the only query size where all three methods' cells differ),
-      is run on two of the three (the next entry): it does not bring them down. The paper's claim, IPL-AWAC 2x64 at or above MR
+      is run on all three (the next entry): it does not bring them down. The paper's claim, IPL-AWAC 2x64 at or above MR
       2x64 and MR 2x35, holds in all 8 comparisons (the claim check above): all 8 are level, none below,
       because all three methods are at or near the ceiling; the paper has the same eight as 1 above (MR
       2x64 at 4,000 queries) and 7 level. Cost: 12.9 CPU-hours as measured by the 12 jobs' benchmark files
@@ -300,23 +300,27 @@ findings:
         verdict: Verdict
   - id: button-press-official-variant
     page: table6
-    title: "Button-press with the official code's hyperparameters: MR 2x64 and IPL-AWAC at 500 queries stay as far above the paper"
+    title: "Button-press with the official code's hyperparameters: all three cells at 500 queries stay above the paper"
     text: >-
-      Item 6's hyperparameter check on button-press, run on two of the three cells that differ at 500
-      queries, the only query size where all three methods differ (all above the paper); the third, MR 2x35
-      at 500, is not run yet. The official variant (`--config variant=official`: for MR β 4 to 3 and the
-      expectile 0.7 to 0.75; for IPL-AWAC also λ 0.5 to 0.0625 and two critics instead of one) trained the
-      same 5 seeds on the same dataset at the same clean revision (eb17de6), and its table is kept apart
-      from the published one (results/paper/variant-official/). At the best checkpoint, the statistic
-      compared with the paper, nothing moves: MR 2x64 reaches 95% (the paper's variant here: 95%) against
-      the paper's 54.2%, IPL-AWAC 100% (the paper's variant: 100%) against 65.8%, both still differing by
-      more than their intervals. At 200k steps both are higher than with the paper's values (MR 2x64 80%
-      against 64%, IPL-AWAC 94% against 81%). So the paper-versus-code hyperparameters do not explain why
-      button-press is near the ceiling here. With the data check (pairs with a successful segment are
-      frequent) and the environment check (v3 against v2) made, what is left untested is the paper's own
-      v2 data (`data_source: official`, which needs the released
-      files). Both cells remain reported as measured. Cost: 3.1 CPU-hours (5,430 CPU-s for IPL-AWAC, 5,906
-      for MR 2x64 by the jobs' benchmark files), 105 and 112 min wall-clock side by side on a Zen 4 EPYC (a test run shared the cores for 25 min).
+      Item 6's hyperparameter check on button-press, run on the three cells that differ at 500 queries,
+      the only query size where all three methods differ (all above the paper). The official variant
+      (`--config variant=official`: for MR β 4 to 3 and the expectile 0.7 to 0.75; for IPL-AWAC also λ 0.5
+      to 0.0625 and two critics instead of one) trained the same 5 seeds on the same dataset at the same
+      clean revision (eb17de6), and its table is kept apart from the published one
+      (results/paper/variant-official/). At the best checkpoint, the statistic compared with the paper,
+      nothing moves: MR 2x35 reaches 96% (the paper's variant here: 91%) against the paper's 73.9%, MR 2x64
+      95% (the paper's variant: 95%) against 54.2%, IPL-AWAC 100% (the paper's variant: 100%) against
+      65.8%, all three still differing by more than their intervals. At 200k steps MR 2x64 and IPL-AWAC are
+      higher than with the paper's values (80% against 64%, 94% against 81%) and MR 2x35 lower (80% against
+      91%). So the paper-versus-code hyperparameters do not explain why button-press is near the ceiling
+      here. With the data check (pairs with a successful segment are frequent) and the environment check
+      (v3 against v2) made, what is left untested is the paper's own v2 data (`data_source: official`,
+      which needs the released files). All three cells remain reported as measured. Cost: 5,430 CPU-s for
+      IPL-AWAC and 5,906 for MR 2x64 by the jobs' benchmark files, 105 and 112 min wall-clock side by side
+      on a Zen 4 EPYC (a test run shared the cores for 25 min); MR 2x35's job was stopped at a session's
+      end and resumed from its checkpoint at step 162,500, so its benchmark file covers only the resumed
+      part (960 CPU-s), and its meta.json gives 4,431 s of training and evaluation over the whole run: about
+      4.4 CPU-hours for the three.
     evidence:
       file: results/paper/variant-official/table6.csv
       command: snakemake --cores 2 results/table6.csv --config scale=paper variant=official finished_only=True
