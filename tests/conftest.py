@@ -1,4 +1,17 @@
-import pytest
+import os
+
+# One compute thread per test process: torch and the BLAS default to one per core, and with two test
+# workers (or a training job on the other core) those threads spin against each other:
+# test_ipl_implied_reward_learns_the_preference took 276 s with two threads and 22 s with one, beside a
+# training job on the other core. Training jobs already run single-threaded (ipl/train.py). Set before
+# torch or numpy is imported, and again below.
+for _name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import pytest  # noqa: E402
+import torch  # noqa: E402
+
+torch.set_num_threads(1)
 
 # Tiny MetaWorld data (4 blocks x 2 episodes x 60 steps) keeps the data tests fast.
 TINY_METAWORLD_TASK = "button-press-v3"
