@@ -52,6 +52,15 @@ SMOKE_TARGETS = (
 )
 
 
+@pytest.hookimpl(tryfirst=True)  # before pytest-xdist reads the groups
+def pytest_collection_modifyitems(items):
+    """Every test that uses the smoke DAG joins one xdist group, so under `--dist loadgroup` they all run
+    in one worker and the DAG below runs once."""
+    for item in items:
+        if "smoke_workdir" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("smoke_dag"))
+
+
 @pytest.fixture(scope="session")
 def smoke_workdir(tmp_path_factory):
     """A temporary copy of the workflow in which the smoke DAG has run once (a few minutes on 2 cores)."""

@@ -19,9 +19,6 @@ import pytest
 from ipl.site.render import ARTIFACTS, fmt_pm
 from test_workflow import job_counts, snakemake
 
-# Under pytest-xdist every test here runs in one worker, so the module's smoke DAG and site build run once.
-pytestmark = pytest.mark.xdist_group("smoke_dag")
-
 CHROMIUM = "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"
 SITE_NAME = "IPL reproduction"
