@@ -386,6 +386,38 @@ findings:
         tie_pct: Ties (%)
         segments_with_success_pct: Segments with a success (%)
         pairs_with_one_success_pct: Pairs with exactly one successful segment (%)
+  - id: plate-slide-data
+    page: table6
+    title: "Plate-slide's pairs often contain a success, and 7-8% of them are exact ties that we label 0.5 and the official code labels 0"
+    text: >-
+      Item 6's data check for plate-slide, from the data report (the table here is its plate-slide rows).
+      The expert block succeeds in 99 of its 100 episodes and is flagged successful on 73% of its steps,
+      the other-randomisation block in 53 episodes (39% of its steps). About 30% of the 25-step segments in
+      the first q pairs contain a success and 40-42% of the pairs have exactly one successful segment, as
+      on button-press: success is a frequent, clear signal at every query size. Plate-slide has far more
+      ties than the other Table 6 tasks, 7.0-7.8% of the pairs against 0-0.3%: its reward is capped at 10 while the
+      puck is in the goal, so two segments that both spend their 25 steps there return exactly 250 (of the
+      281 ties among the first 4,000 pairs, all but one are such pairs, their first segments 188 from the expert block and 93
+      from the other-randomisation block; counted from the dataset with the report's loader). We label a
+      tie 0.5, a soft target that says "equal"; the official code's labeller is strict and labels it 0,
+      "segment 1 preferred" (docs/metaworld-data.md), and the paper's formula, a strict comparison of the
+      two returns, also gives a tie a hard label. Without ties the remaining labels are balanced (46% /
+      47%). Either way the pair says nothing true about which in-goal segment is better; a hard label makes
+      the learner raise one segment's reward over the other's on 7% of the pairs, all of them pairs of
+      expert-like segments, which could shift what the reward or critic learns near the goal. Whether that
+      moves plate-slide's success rates is untested here (it would need a dataset with strict labels); we
+      keep 0.5 and report the cells as measured.
+    evidence:
+      file: results/paper/data_labels.csv
+      command: snakemake --cores 2 results/paper/data_blocks.csv --config scale=paper
+      where: {task: plate-slide-v3}
+      columns:
+        query_size: Queries
+        prefer_second_pct: Prefer the 2nd (%)
+        prefer_first_pct: Prefer the 1st (%)
+        tie_pct: Ties (%)
+        segments_with_success_pct: Segments with a success (%)
+        pairs_with_one_success_pct: Pairs with exactly one successful segment (%)
   - id: assembly-data
     page: table2
     title: "Assembly: the scripted expert itself seldom succeeds in MetaWorld v3"
