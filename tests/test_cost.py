@@ -106,7 +106,9 @@ def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path
 
 
 def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):
-    assert main(["results/table6.csv", "--config", "scale=paper", "--cores", "2", "--root", str(ROOT)]) == 0
+    # Table 2 at the paper's scale: its runs are not in the repository (Table 6's all are, so it has
+    # nothing left to train).
+    assert main(["results/table2.csv", "--config", "scale=paper", "--cores", "2", "--root", str(ROOT)]) == 0
     out = capsys.readouterr().out
     assert re.search(r"\d+ runs to train in \d+ jobs", out) and "CPU-hours" in out and "--cores 2" in out
 

@@ -767,6 +767,15 @@ def published_quick(tmp_path_factory):
     return repo, out
 
 
+def _table6_scale(repo: Path) -> str:
+    """The scale the site shows Table 6 at: the paper's once every cell has its 5 runs (the best scale
+    whose runs are all finished), else quick."""
+    paper = repo / "results/paper/table6.csv"
+    if paper.is_file() and (pd.read_csv(paper)["n_seeds"] == 5).all():
+        return "paper"
+    return "quick"
+
+
 def _figures(markdown: str) -> dict[str, tuple[str, str]]:
     """data-picture id -> (alt text, caption) of every picture on a page."""
     found = re.findall(r'<figure class="ipl-picture" data-picture="([^"]+)">\s*<a href="[^"]+"><img src="([^"]+)" '
@@ -776,31 +785,34 @@ def _figures(markdown: str) -> dict[str, tuple[str, str]]:
 
 def test_published_home_and_table6_pages_carry_their_pictures(published_quick):
     repo, out = published_quick
-    if not (repo / "results/quick/paper_vs_ours.png").is_file():
-        pytest.skip("the quick pictures are not drawn in this checkout (snakemake pictures --config scale=quick)")
+    scale = _table6_scale(repo)
+    if not (repo / f"results/{scale}/paper_vs_ours.png").is_file():
+        pytest.skip(f"the {scale} pictures are not drawn in this checkout (snakemake pictures --config scale={scale})")
     home = (out / "index.md").read_text()
     pictures = _figures(home)
     assert "paper_vs_ours" in pictures
     alt, caption = pictures["paper_vs_ours"]
-    assert "Paper versus ours" in alt and "snakemake --cores 2 results/quick/paper_vs_ours.png --config scale=quick" in caption
+    assert "Paper versus ours" in alt
+    assert f"snakemake --cores 2 results/{scale}/paper_vs_ours.png --config scale={scale}" in caption
     table6 = _figures((out / "tables/table6.md").read_text())
     assert {"paper_vs_ours", "table6_curves"} <= set(table6)
     assert all(alt for alt, _ in table6.values())
     for picture in ("paper_vs_ours", "table6_curves"):
         copied = out / f"assets/figures/{picture}.png"
-        assert copied.read_bytes() == (repo / f"results/quick/{picture}.png").read_bytes()
+        assert copied.read_bytes() == (repo / f"results/{scale}/{picture}.png").read_bytes()
 
 
 def test_published_verdict_counts_and_states(published_quick):
     repo, out = published_quick
-    verdicts = pd.read_csv(repo / "results/quick/table6.csv")["verdict"].value_counts()
-    counts = f"quick: {verdicts.get('agrees', 0)} agree, {verdicts.get('inconclusive', 0)} inconclusive, " \
+    scale = _table6_scale(repo)
+    verdicts = pd.read_csv(repo / f"results/{scale}/table6.csv")["verdict"].value_counts()
+    counts = f"{scale}: {verdicts.get('agrees', 0)} agree, {verdicts.get('inconclusive', 0)} inconclusive, " \
              f"{verdicts.get('differs', 0)} differ"
     home = (out / "index.md").read_text()
     assert counts in home
     row = home.split('<tr data-artifact="table6">')[1].split("</tr>")[0]
-    assert "quick scale" in row and "reproduced" not in row
-    # No artifact is "reproduced" at the quick scale.
+    assert f"{scale} scale" in row and "reproduced" not in row
+    # "Reproduced" needs the paper's protocol and every cell agreeing: no published table has that.
     assert not re.search(r'class="state-reproduced"', home)
     # Every table page states the verdict rule; an empty one shows no green protocol box.
     for page in ("tables/table6.md", "tables/table2.md"):

@@ -339,6 +339,84 @@ findings:
         diff_ci_low: Difference, 95% low
         diff_ci_high: Difference, 95% high
         verdict: Verdict
+  - id: plate-slide-paper
+    page: table6
+    title: "Plate-slide at the paper's protocol, complete: three cells differ, all above the paper, and IPL-AWAC is level with MR in all eight comparisons"
+    text: >-
+      All 60 plate-slide runs of Table 6 at the paper's protocol (12 cells of 5 seeds, 200k steps,
+      trained at the same clean revision as the other three tasks, eb17de6, fp32, evaluation episodes
+      ended at their first success; nine cells ran on a Zen 4 EPYC and three on a Zen 5 EPYC, as their run
+      commits say). Verdicts: 7 cells agree (MR 2x35 at 500 and 2,000 queries, MR 2x64 at 500, 1,000 and
+      2,000, IPL-AWAC at 500 and 4,000), 2 are inconclusive (MR 2x64 at 4,000, 59% against 48.5%; IPL-AWAC
+      at 1,000, 57% against 49.4%), 3 differ, all above the paper: MR 2x35 at 1,000 and 4,000 queries (59%
+      and 58% against 51.1% and 48.9%) and IPL-AWAC at 2,000 (62% against 45.2%). No cell is below the
+      paper; across the 12 our values are 6.7 points above it on average. Every cell is between 53% and 62%
+      at the best checkpoint, as the paper's are between 45% and 55%: every method learns the task to
+      about half success at every query size, with no trend in query size, in both. Three or more false
+      "differs" among 12 cells at 95% have a 2% chance, so item 6's checks were made: the data check (the
+      entry below: successes are frequent in the pairs, and 7-8% of them are exact ties, which only
+      plate-slide has), the environment check (MetaWorld v3 against v2, further below) and the
+      hyperparameter check on MR 2x35 at 4,000 queries (the next entry), which leaves that cell where it
+      was. The differences are moderate (8-17 points, against button-press's 25.6 on average) and remain
+      reported as measured. The paper's claim, IPL-AWAC 2x64 at or above MR 2x64 and MR 2x35, holds in all
+      8 comparisons (the claim check above): all 8 are level, none below; the paper has the same eight
+      level too. Cost: 13.5 CPU-hours as measured by the 12 jobs' benchmark files (four were resumed from a
+      checkpoint and are timed from the resume on), 1.47x what bench/run.py projected on the Xeon for the
+      same steps (IPL-AWAC 1.60x, MR 2x35 1.59x, MR 2x64 1.35x). On the Zen 4 a 5-seed MR 2x64 job took
+      7,116-7,205 CPU-s (2 h wall-clock with both cores training); on the Zen 5 4,148-4,156 CPU-s (71 min)
+      and IPL-AWAC at 4,000 queries 3,146 CPU-s (54 min).
+    evidence:
+      file: results/paper/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper finished_only=True
+      where: {task: plate-slide-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Ours, best checkpoint (%)
+        final_mean: At 200k (%)
+        paper_mean: Paper (%)
+        diff: Difference
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
+        verdict: Verdict
+  - id: plate-slide-official-variant
+    page: table6
+    title: "Plate-slide with the official code's hyperparameters: MR 2x35 at 4,000 queries moves by one point and still differs"
+    text: >-
+      Item 6's hyperparameter check on plate-slide, run on MR 2x35 at 4,000 queries, the differing cell
+      whose interval is farthest from 0 among the MR cells, rather than at 500 and 4,000 for every method:
+      the differences are moderate, and the question is whether the official code's values explain a
+      differing cell. The official variant (`--config variant=official`; for MR it changes only β, 4 to 3,
+      and the expectile, 0.7 to 0.75) trained the same 5 seeds on the same dataset at the same clean
+      revision (eb17de6), on a Zen 5 EPYC, and its table is kept apart from the published one
+      (results/paper/variant-official/). It reaches 57% at the best checkpoint (the paper's variant here:
+      58%), std 4.0, against the paper's 48.9%: it still differs, with an interval of 2.1 to 14.1 points.
+      At 200k steps it is at 50% (the paper's variant: 54%). So the paper-versus-code hyperparameters do
+      not explain this cell. The two other differing cells (MR 2x35 at 1,000 queries, IPL-AWAC at 2,000,
+      where the official IPL-AWAC also changes λ and the critics) are not run with the official variant:
+      the one MR check moved nothing, as on sweep-into and button-press. Cost: 3,117 CPU-s by the job's
+      benchmark file, 53 min wall-clock beside another training job.
+    evidence:
+      file: results/paper/variant-official/table6.csv
+      command: snakemake --cores 2 results/table6.csv --config scale=paper variant=official finished_only=True
+      where: {task: plate-slide-v3}
+      require: [paper_stat_mean]
+      columns:
+        method: Method
+        arch: Network
+        query_size: Queries
+        n_seeds: Seeds
+        paper_stat_mean: Official variant, best checkpoint (%)
+        paper_stat_std: Std
+        final_mean: At 200k (%)
+        paper_mean: Paper (%)
+        diff: Difference
+        diff_ci_low: Difference, 95% low
+        diff_ci_high: Difference, 95% high
+        verdict: Verdict
   - id: sweep-into-data
     page: table6
     title: "Sweep-into's preference pairs rarely contain a success"
