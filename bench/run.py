@@ -14,7 +14,10 @@ Measures
      fraction the published runs' evaluations measured: naive, fp32 ensemble, bf16 ensemble;
   5. peak resident memory of one real training job (a subprocess of ``python -m ipl train``);
   6. where an update's time goes (torch.profiler: matmuls, Adam, dtype casts, ReLU, other), per
-     network and precision, and each of the performance issue's targets: met, or missed by what factor.
+     network and precision, and each of the performance issue's targets: met, or missed by what factor;
+  7. ms per step of one 3x256 run's fp32 update on one and on two torch threads (what
+     ``--config threads=2`` buys a job one core cannot finish in time); ``--threads-only`` measures
+     just this and prints it, writing nothing.
 Writes results/bench/bench.json (everything) and results/bench/summary.json (the headline ratios).
 Run it on an otherwise idle machine: the ratios compare numbers measured side by side, but a busy
 machine makes both sides noisy.
@@ -135,6 +138,46 @@ def update_rates(dataset: Path, method: str, hidden: list[int], members: int, re
         "fraction_of_fp32_matmul_rate": {p: achieved[p] / rates["fp32"] for p in achieved},
         "fraction_of_bf16_matmul_rate": {p: achieved[p] / rates["bf16"] for p in achieved},
     }
+
+
+def thread_scaling(dataset: Path, method: str, hidden: list[int], repeats: int, max_threads: int = 2,
+                   query_size: int = 500) -> dict:
+    """ms per step of ONE run's fp32 update on 1..max_threads torch threads, timed in two interleaved
+    rounds so that drift in the machine's load hits every thread count alike."""
+    config = build_run_config("metaworld", method, task="button-press-v3", dataset=dataset, seed=1,
+                              overrides={"network": {"hidden": hidden}, "data": {"query_size": query_size}})
+    _, segments = load_preference_data(config)
+    agent = make_agent(config, 39, 4, [1])
+    sampler = PreferenceWindowSampler([segments], 16, 16, [1])
+    step = {"i": 0}
+
+    def update():
+        agent.update(sampler.sample(), step["i"])
+        step["i"] += 1
+
+    seconds: dict[int, list[float]] = {t: [] for t in range(1, max_threads + 1)}
+    try:
+        for _ in range(2):
+            for threads in seconds:
+                torch.set_num_threads(threads)
+                seconds[threads].append(timed(update, repeats))
+    finally:
+        torch.set_num_threads(1)
+    ms = {t: 1000 * float(np.median(s)) for t, s in seconds.items()}
+    return {"method": method, "arch": f"{len(hidden)}x{hidden[0]}",
+            "ms_per_step": {str(t): v for t, v in ms.items()},
+            "speedup_vs_one_thread": {str(t): ms[1] / v for t, v in ms.items()}}
+
+
+def print_thread_scaling(dataset: Path, repeats: int) -> list[dict]:
+    rows = []
+    for method in ("ipl_iql", "mr_iql"):
+        row = thread_scaling(dataset, method, [256, 256, 256], repeats)
+        rows.append(row)
+        print(f"threads {method:9s} {row['arch']}: " + ", ".join(
+            f"{t} thread(s) {ms:.1f} ms/step ({row['speedup_vs_one_thread'][t]:.2f}x)" for t, ms in row["ms_per_step"].items()),
+            flush=True)
+    return rows
 
 
 # Where an update's time goes: torch.profiler's self time per op, in the groups the targets turn on.
@@ -334,8 +377,17 @@ def main() -> None:
     parser.add_argument("--eval-repeats", type=int, default=5, help="repeats per task of the evaluation rates")
     parser.add_argument("--profile-updates", type=int, default=30,
                         help="updates profiled per small-net setting (3x256: a fifth of it)")
+    parser.add_argument("--threads-only", action="store_true",
+                        help="only time one 3x256 run's update on one and two threads; print, write nothing")
     args = parser.parse_args()
     torch.set_num_threads(1)
+    if args.threads_only:
+        with tempfile.TemporaryDirectory() as tmp:
+            dataset = Path(args.dataset) if args.dataset else generate_metaworld_dataset(
+                "button-press-v3", 0, Path(tmp) / "bench.h5", episodes_per_block=100, episode_length=500,
+                pool_size=10000, progress=False)
+            print_thread_scaling(dataset, max(5, args.repeats // 2))
+        return
 
     with tempfile.TemporaryDirectory() as tmp:
         # A paper-scale dataset (~3 minutes), so the memory figure is the real job's.
@@ -355,6 +407,7 @@ def main() -> None:
                       f"{u['ensemble_bf16_ms_per_seed_step']:.2f} ms/seed-step ({u['bf16_speedup_vs_fp32_ensemble']:.2f}x fp32); "
                       f"{u['fraction_of_fp32_matmul_rate']['fp32']:.0%} of the fp32 and "
                       f"{u['fraction_of_bf16_matmul_rate']['bf16']:.0%} of the bf16 matmul rate", flush=True)
+        threads = print_thread_scaling(dataset, max(5, args.repeats // 2))
         evals = {}
         for task in TABLE2_TASKS:
             evals[task] = evaluation_rate(task, episodes=20, steps=100, repeats=args.eval_repeats)
@@ -408,7 +461,8 @@ def main() -> None:
         "evaluation": evals, "early_stop_fraction": {f"{t} {m}": f for (t, m), f in sorted(fractions.items())},
         "early_stop_fraction_scale": {f"{t} {m}": "paper" if (t, m) in paper_fractions else "quick"
                                       for (t, m) in sorted(fractions)},
-        "projected_paper_scale": projected, "memory": memory, "profile": profiles, "targets": targets,
+        "projected_paper_scale": projected, "memory": memory, "profile": profiles, "threads": threads,
+        "targets": targets,
         "summary": summary,
     }
     out = Path(args.out)

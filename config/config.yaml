@@ -9,6 +9,8 @@ data_seed: 0          # seed of the regenerated MetaWorld datasets (one dataset 
 data_source: regenerated  # MetaWorld data: regenerated (Appendix C, v3) | official (the IPL authors' released v2
                           # files, fetched into resources/metaworld_official/; evaluation stays in v3)
 # group_size: 20      # uncomment (or --config group_size=20) to train that many runs per job at any scale
+threads: 1            # torch threads per training job; --config threads=2 runs one job on both cores (a 3x256
+                      # run that one core cannot finish in a sitting); recorded in each run's meta.json
 
 scales:
   paper:              # the paper's protocol (Appendix C, Table 5)

@@ -87,6 +87,9 @@ def main(argv: list[str] | None = None) -> int:
     _add_run_arguments(p)
     p.add_argument("--out", required=True, nargs="+", help="run folder (one per seed)")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--threads", type=_positive_int, default=None,
+                   help="torch threads (default 1): 2 lets one large-network run use both cores of a "
+                        "machine; recorded in meta.json, not in the run's config")
 
     from ipl.data.fetch import add_fetch_arguments
 
@@ -136,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
             # A scheduler's SIGTERM (SLURM cancel or time limit) ends the job like Ctrl-C does.
             signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
             try:
-                for curve in train_runs(configs, args.out, progress=not args.no_progress):
+                for curve in train_runs(configs, args.out, progress=not args.no_progress, threads=args.threads):
                     print(curve)
             except TrainingInterrupted as stop:
                 print(f"ipl train: {stop}", file=sys.stderr)
@@ -145,6 +148,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {error}", file=sys.stderr)
         return 2
     return 0
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be 1 or more, got {value}")
+    return value
 
 
 def _raise_keyboard_interrupt(signum, frame):

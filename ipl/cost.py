@@ -13,6 +13,9 @@ curve.csv and meta.json). Each job is projected from, in order of preference:
      evaluations at the measured env-steps/s of the task, at full episode length unless finished
      runs of the same task and method recorded how many env steps their evaluations took;
   3. nothing: the job is counted as unknown and said so.
+Jobs that train on several threads (``--config threads=N``) are projected from a finished job of the
+kind that ran on as many threads (its wall-clock and CPU time); before one has, from the one-thread
+rate, with no speed-up assumed. The wall-clock then packs ``cores // threads`` jobs side by side.
 The Snakefile prints the same projection for the jobs it is about to run (``onstart``).
 """
 
@@ -49,6 +52,7 @@ class JobEstimate:
     runs: int
     cpu_seconds: float | None  # None: no rate known for this job
     source: str
+    wall_seconds: float | None = None  # on its threads; None: the same as cpu_seconds (one thread)
 
 
 def target_experiments(config: dict, target: str) -> list[str]:
@@ -67,8 +71,8 @@ def _finished(run_dir: str, root: Path) -> bool:
     return (root / run_dir / "curve.csv").is_file() and (root / run_dir / "meta.json").is_file()
 
 
-def _read_benchmark(path: Path) -> float | None:
-    """CPU seconds of a Snakemake benchmark file (its cpu_time column)."""
+def _read_benchmark(path: Path, column: str = "cpu_time") -> float | None:
+    """CPU seconds of a Snakemake benchmark file (its cpu_time column; ``s`` is its wall-clock)."""
     if not path.is_file():
         return None
     lines = path.read_text().splitlines()
@@ -76,9 +80,17 @@ def _read_benchmark(path: Path) -> float | None:
         return None
     row = dict(zip(lines[0].split("\t"), lines[1].split("\t")))
     try:
-        return float(row["cpu_time"])
+        return float(row[column])
     except (KeyError, ValueError):
         return None
+
+
+def _job_threads(job: Job, root: Path) -> int:
+    """The torch threads a finished job trained on (its meta.json; one before the option existed)."""
+    try:
+        return int(json.loads((root / job.runs[0].run_dir / "meta.json").read_text()).get("threads") or 1)
+    except (OSError, ValueError):
+        return 1
 
 
 def _steps_benchmarked(job: Job, steps: int, root: Path) -> int:
@@ -103,14 +115,20 @@ class CostModel:
         self.config, self.scale, self.root = config, scale, root
         bench = root / "results" / "bench" / "bench.json"
         self.bench = json.loads(bench.read_text()) if bench.is_file() else None
-        self.measured: dict[tuple, float] = {}  # kind -> CPU seconds per run-step
+        self.threads = int(config.get("threads", 1))  # of the jobs to project
+        self.measured: dict[tuple, float] = {}  # (kind, threads) -> CPU seconds per run-step
+        self.measured_wall: dict[tuple, float] = {}  # (kind, threads) -> wall-clock seconds per run-step
         self.eval_fraction: dict[tuple, float] = {}  # (task, method) -> evaluated env steps / full length
         for job in plan_jobs(config, scale):
             if all(_finished(r.run_dir, root) for r in job.runs):
-                cpu = _read_benchmark(root / f"results/benchmarks/{scale}/train/{job.name}.tsv")
+                benchmark = root / f"results/benchmarks/{scale}/train/{job.name}.tsv"
+                cpu, wall = _read_benchmark(benchmark), _read_benchmark(benchmark, "s")
                 steps = _steps_benchmarked(job, self._schedule(job)["steps"], root)
+                key = (_kind(job), _job_threads(job, root))
                 if cpu and steps:
-                    self.measured.setdefault(_kind(job), cpu / (len(job.runs) * steps))
+                    self.measured.setdefault(key, cpu / (len(job.runs) * steps))
+                    if wall:
+                        self.measured_wall.setdefault(key, wall / (len(job.runs) * steps))
                 self._learn_eval_fraction(job)
 
     def _schedule(self, job: Job) -> dict:
@@ -149,9 +167,17 @@ class CostModel:
         README's cost table said before any job of the kind had run)."""
         runs = len(job.runs)
         steps = self._schedule(job)["steps"]
-        per_run_step = self.measured.get(_kind(job)) if use_measured else None
-        if per_run_step is not None:
-            return JobEstimate(job.name, runs, per_run_step * runs * steps, "measured job of the same kind")
+        threads = self.threads if use_measured else 1
+        key = (_kind(job), threads)
+        if use_measured and key in self.measured:
+            cpu = self.measured[key] * runs * steps
+            if threads == 1:
+                return JobEstimate(job.name, runs, cpu, "measured job of the same kind")
+            wall = self.measured_wall.get(key, self.measured[key]) * runs * steps
+            return JobEstimate(job.name, runs, cpu, f"measured job of the same kind on {threads} threads", wall)
+        if use_measured and (_kind(job), 1) in self.measured:  # no speed-up from more threads assumed
+            return JobEstimate(job.name, runs, self.measured[(_kind(job), 1)] * runs * steps,
+                               "measured job of the same kind on one thread")
         first = job.runs[0]
         update_ms = self._update_ms(first.method, first.arch, runs)
         evaluation = ((self.bench or {}).get("evaluation") or {}).get(first.task)
@@ -179,8 +205,9 @@ def measured_against_projection(config: dict, scale: str, root: Path, experiment
         if measured is None:
             continue
         first = job.runs[0]
-        row = rows.setdefault((first.task, first.method, first.arch), {
-            "task": first.task, "method": first.method, "arch": first.arch, "jobs": 0, "runs": 0,
+        threads = _job_threads(job, root)  # a job on more threads spends more CPU time: its own row
+        row = rows.setdefault((first.task, first.method, first.arch, threads), {
+            "task": first.task, "method": first.method, "arch": first.arch, "threads": threads, "jobs": 0, "runs": 0,
             "measured_cpu_seconds": 0.0, "projected_cpu_seconds": 0.0, "unprojected_jobs": 0, "resumed_jobs": 0})
         steps = model._schedule(job)["steps"]
         benchmarked = _steps_benchmarked(job, steps, root)
@@ -195,9 +222,9 @@ def measured_against_projection(config: dict, scale: str, root: Path, experiment
     return list(rows.values())
 
 
-def wall_clock_seconds(job_seconds: list[float], cores: int) -> float:
-    """Longest-job-first on ``cores`` one-core workers (each job uses one core)."""
-    workers = [0.0] * max(1, cores)
+def wall_clock_seconds(job_seconds: list[float], cores: int, threads: int = 1) -> float:
+    """Longest-job-first on ``cores // threads`` workers (each job takes ``threads`` cores)."""
+    workers = [0.0] * max(1, cores // max(1, threads))
     for seconds in sorted(job_seconds, reverse=True):
         workers[workers.index(min(workers))] += seconds
     return max(workers)
@@ -208,9 +235,10 @@ def project(config: dict, jobs: list[Job], root: Path) -> dict:
     model = CostModel(config, scale, root)
     estimates = [model.estimate(j) for j in jobs]
     known = [e.cpu_seconds for e in estimates if e.cpu_seconds is not None]
+    walls = [e.cpu_seconds if e.wall_seconds is None else e.wall_seconds for e in estimates if e.cpu_seconds is not None]
     return {"scale": scale, "jobs": len(jobs), "runs": sum(e.runs for e in estimates), "estimates": estimates,
             "cpu_seconds": sum(known), "unknown_jobs": sum(e.cpu_seconds is None for e in estimates),
-            "known_seconds": known}
+            "known_seconds": walls, "threads": model.threads}
 
 
 def pending_jobs(config: dict, experiments: list[str], root: Path) -> list[Job]:
@@ -232,8 +260,11 @@ def describe(projection: dict, cores: list[int], label: str) -> str:
     sources = sorted({e.source for e in projection["estimates"]})
     lines = [f"{label}: {projection['runs']} runs to train in {projection['jobs']} jobs at scale "
              f"'{projection['scale']}': {projection['cpu_seconds'] / 3600:.1f} CPU-hours projected ({'; '.join(sources)})"]
+    threads = projection.get("threads", 1)
+    per_job = f" ({threads} threads per job)" if threads > 1 else ""
     for n in cores:
-        lines.append(f"  wall-clock with --cores {n}: {hours(wall_clock_seconds(projection['known_seconds'], n))}")
+        wall = wall_clock_seconds(projection["known_seconds"], n, threads)
+        lines.append(f"  wall-clock with --cores {n}{per_job}: {hours(wall)}")
     if projection["unknown_jobs"]:
         lines.append(f"  {projection['unknown_jobs']} jobs have no measured rate and are not counted "
                      "(run bench/run.py, or finish one job of that kind)")

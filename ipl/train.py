@@ -291,11 +291,13 @@ def _columns(rows: list[dict]) -> list[str]:
 
 
 def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: bool = True,
-               log_every_seconds: float = 180.0) -> list[Path]:
+               log_every_seconds: float = 180.0, threads: int | None = None) -> list[Path]:
     """Train one or more runs (as one batched ensemble) and write their run folders.
 
     With ``progress`` off (job logs) a plain progress line is printed every ``log_every_seconds``.
-    Ctrl-C raises ``TrainingInterrupted``, which names the checkpoint that is kept."""
+    Ctrl-C raises ``TrainingInterrupted``, which names the checkpoint that is kept. ``threads``
+    (default: the config's ``threads``, else 1) is how many torch threads the updates use: an
+    execution setting, so it is recorded in meta.json and not in the run's config."""
     out_dirs = [Path(d) for d in out_dirs]
     for config in configs:
         validate_run_config(config)
@@ -304,7 +306,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
     schedule = reference["schedule"]
     total_steps, eval_every = schedule["steps"], schedule["eval_every"]
     checkpoint_every = schedule["checkpoint_every"]
-    torch.set_num_threads(int(reference.get("threads", 1)))
+    torch.set_num_threads(int(threads or reference.get("threads", 1)))
     precision = reference["network"].get("precision", "fp32")
 
     started = time.time()

@@ -60,3 +60,12 @@ def test_update_profile_fractions_cover_the_update(bench, tiny_metaworld_path):
     assert sum(fractions.values()) == pytest.approx(1.0)
     assert fractions["matmul"] > 0 and fractions["adam_step"] > 0
     assert profile["top_ops"] and all(0 < op["fraction"] <= 1 for op in profile["top_ops"])
+
+
+def test_thread_scaling_times_one_run_on_each_thread_count(bench, tiny_metaworld_path):
+    import torch
+
+    row = bench.thread_scaling(tiny_metaworld_path, "ipl_iql", [8, 8], repeats=2, query_size=50)
+    assert set(row["ms_per_step"]) == {"1", "2"} and all(ms > 0 for ms in row["ms_per_step"].values())
+    assert row["speedup_vs_one_thread"]["1"] == 1.0
+    assert torch.get_num_threads() == 1  # the tests' one thread is restored

@@ -105,6 +105,34 @@ def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path
     assert CostModel(config, "quick", tmp_path).estimate(second).cpu_seconds == pytest.approx(900.0)
 
 
+def test_wall_clock_gives_a_job_on_several_threads_that_many_cores():
+    assert wall_clock_seconds([4, 3, 3, 2], 2, threads=2) == 12  # one job at a time
+    assert wall_clock_seconds([4, 3, 3, 2], 4, threads=2) == 6
+    assert wall_clock_seconds([4, 3], 1, threads=2) == 7  # --cores 1 still runs the jobs, one by one
+
+
+def test_a_job_on_two_threads_is_costed_apart_from_one_thread_jobs(tmp_path):
+    """A two-thread job spends more CPU time for less wall-clock: its rates never stand in for a
+    one-thread job's, a two-thread job is projected from them (CPU and wall-clock), and before any
+    has finished from the one-thread rate with no speed-up assumed."""
+    config, first, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0, "threads": 2}, 1200.0)
+    bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
+    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n700\t0:11:40\t900\t1200.0\n")
+    one_thread = CostModel(config, "quick", tmp_path).estimate(second)
+    assert one_thread.source == "bench.json"  # not the two-thread job's 1,200 CPU-s
+    two_threads = CostModel(dict(config, threads=2), "quick", tmp_path).estimate(second)
+    assert (two_threads.cpu_seconds, two_threads.wall_seconds) == (pytest.approx(1200.0), pytest.approx(700.0))
+    projection = project(dict(config, threads=2), [second], tmp_path)
+    assert projection["known_seconds"] == [pytest.approx(700.0)] and projection["threads"] == 2
+    [row] = measured_against_projection(config, "quick", tmp_path, "table6")
+    assert row["threads"] == 2 and row["measured_cpu_seconds"] == 1200.0
+
+    (tmp_path / first.runs[0].run_dir / "meta.json").write_text(json.dumps({"eval_env_steps": 0, "threads": 1}))
+    fallback = CostModel(dict(config, threads=2), "quick", tmp_path).estimate(second)
+    assert fallback.cpu_seconds == pytest.approx(1200.0) and fallback.wall_seconds is None
+    assert fallback.source.endswith("on one thread")
+
+
 def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):
     # Table 2 at the paper's scale: its runs are not in the repository (Table 6's all are, so it has
     # nothing left to train).

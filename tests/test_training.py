@@ -175,6 +175,31 @@ def test_job_log_gets_plain_progress_lines(tiny_dataset, tmp_path, capsys):
     assert "step 60/60 (100.0%)" in lines[-1]
 
 
+def test_threads_are_recorded_in_meta_not_in_the_run_config(tiny_dataset, tmp_path):
+    import json
+
+    import torch
+    import yaml
+
+    from ipl.train import train_runs
+
+    config = config_for("ipl_awac", tiny_dataset, schedule={"steps": 20, "eval_every": 20, "eval_episodes": 1})
+    try:
+        train_runs([config], [tmp_path / "run"], progress=False, threads=2)
+    finally:
+        torch.set_num_threads(1)  # the tests compute on one thread (tests/conftest.py)
+    assert json.loads((tmp_path / "run" / "meta.json").read_text())["threads"] == 2
+    assert "threads" not in yaml.safe_load((tmp_path / "run" / "config.yaml").read_text())
+
+
+def test_cli_refuses_zero_threads(capsys):
+    from ipl.cli import main
+
+    with pytest.raises(SystemExit) as stop:
+        main(["train", "--method", "ipl_iql", "--task", TASK, "--dataset", "x.h5", "--out", "run", "--threads", "0"])
+    assert stop.value.code == 2 and "--threads" in capsys.readouterr().err
+
+
 @pytest.mark.slow
 def test_replay_of_a_run_gives_the_same_curve(tiny_dataset, tmp_path):
     from ipl.cli import main

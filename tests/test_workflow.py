@@ -84,8 +84,9 @@ def test_a_table_published_from_part_of_its_runs_does_not_pass_for_the_full_one(
         (lambda c: c["experiments"]["fig6_lambda"]["sweep"].update(values=[-1.0]), "fig6_lambda"),
         (lambda c: c["experiments"]["table6"]["query_sizes"].append(20000), "experiments.table6.query_sizes"),
         (lambda c: c.update(scale="huge"), "scale"),
+        (lambda c: c.update(threads=0), "threads"),
     ],
-    ids=["unknown-method", "negative-lambda", "query-size-over-pool", "unknown-scale"],
+    ids=["unknown-method", "negative-lambda", "query-size-over-pool", "unknown-scale", "zero-threads"],
 )
 def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, edit, key):
     cwd = workdir_copy(tmp_path)
@@ -96,6 +97,18 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, edit, key):
     assert result.returncode != 0
     assert key in result.stdout + result.stderr
     assert not (cwd / "results").exists(), "a job ran before the config was rejected"
+
+
+def test_threads_reach_the_training_command_capped_by_cores(tmp_path):
+    """`--config threads=2` gives each training job two torch threads (Snakemake's `threads`, so
+    --cores caps it) without changing the job's params: finished runs are not retrained for it."""
+    cwd = workdir_copy(tmp_path)
+    commands = lambda *extra: [line for line in (lambda o: o.stdout + o.stderr)(snakemake(  # noqa: E731
+        cwd, "-n", "-p", "results/table6.csv", "--config", "scale=smoke", *extra)).splitlines() if "ipl train" in line]
+    two = commands("threads=2", "--cores", "2")
+    assert two and all("--threads 2" in c for c in two)
+    assert all("--threads 1" in c for c in commands("threads=2", "--cores", "1"))
+    assert all("--threads 1" in c for c in commands("--cores", "2"))
 
 
 def test_slurm_profile_builds_the_dag(tmp_path):

@@ -15,12 +15,12 @@ default-resources:
   slurm_account: ""
   mem_mb: 2000
   runtime: 60
-  cpus_per_task: 1
+  # no cpus_per_task: the plugin then asks for each job's threads (1; --config threads=N for training)
 set-threads:
   make_dataset: 1
 set-resources:
   make_dataset:
     mem_mb: 2000
     runtime: 30
-# Training jobs take threads, mem_mb and runtime from config/config.yaml (`resources`), per scale:
+# Training jobs take threads (`threads`), mem_mb and runtime (`resources`) from config/config.yaml, per scale:
 # the paper budgets one core and 8 GB per seed; one of our jobs stays under 2 GB.

@@ -18,9 +18,9 @@ for job in TRAIN_JOBS:
             f"results/benchmarks/{SCALE}/train/{job.name}.tsv"
         params:
             command=job.command(sys.executable),
-        threads: 1
+        threads: config.get("threads", 1)
         resources:
             mem_mb=config["resources"]["mem_mb"],
             runtime=job_runtime_minutes(job),
         shell:
-            "{params.command} > {log} 2>&1"
+            "{params.command} --threads {threads} > {log} 2>&1"

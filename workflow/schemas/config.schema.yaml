@@ -21,6 +21,12 @@ properties:
     type: integer
     minimum: 1
     description: runs per training job for every scale (overrides scales.<scale>.group_size)
+  threads:
+    type: integer
+    minimum: 1
+    description: >-
+      torch threads of every training job (Snakemake's `threads`, capped by --cores): 2 trains one
+      run on both cores of a 2-core machine; an execution setting, recorded in meta.json, not in a run's config
   precision:
     enum: [fp32, bf16]
     description: >-
