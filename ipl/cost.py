@@ -5,7 +5,8 @@
 
 Only the training jobs that still have an unfinished run are counted (a finished run has its
 curve.csv and meta.json). Each job is projected from, in order of preference:
-  1. a finished job of the same scale, task, method and network: its Snakemake benchmark file
+  1. a finished job of the same kind (scale, task, method, network, variant, data source, precision
+     and number of runs; ``_kind``): its Snakemake benchmark file
      (results/benchmarks/<scale>/train/<job>.tsv) gives CPU seconds per run-step, which includes
      that job's own evaluation and early stop;
   2. results/bench/bench.json (bench/run.py): the update's ms per seed-step of that method and
@@ -104,8 +105,12 @@ def _steps_benchmarked(job: Job, steps: int, root: Path) -> int:
 
 
 def _kind(job: Job) -> tuple:
+    """What makes jobs cost alike per run-step: not the seed, query size or swept value, but the
+    variant (the official one has two IPL-AWAC critics), data source, precision (bf16 3x256 updates
+    take half the time) and how many runs train together (an ensemble is cheaper per run)."""
     first = job.runs[0]
-    return first.scale, first.task, first.method, first.arch
+    return (first.scale, first.task, first.method, first.arch, first.variant, first.data_source,
+            first.precision, len(job.runs))
 
 
 class CostModel:

@@ -105,6 +105,20 @@ def test_a_resumed_job_is_costed_for_the_steps_its_benchmark_file_timed(tmp_path
     assert CostModel(config, "quick", tmp_path).estimate(second).cpu_seconds == pytest.approx(900.0)
 
 
+def test_a_finished_job_projects_only_jobs_of_its_precision_and_size(tmp_path):
+    """Jobs of one task, method and network cost alike only in the same precision (and variant, data
+    source and number of runs): a finished fp32 job of 6 runs projects the next such job, not a bf16
+    one (bf16 halves a 3x256 update) nor a job of 4 runs (an ensemble is cheaper per run)."""
+    config, _, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0}, 900.0)
+    assert CostModel(config, "quick", tmp_path).estimate(second).source.startswith("measured")
+    bf16 = dict(config, precision="bf16")  # the same cells in bf16: two jobs of 6, none finished
+    assert all(CostModel(bf16, "quick", tmp_path).estimate(j).source == "bench.json"
+               for j in pending_jobs(bf16, ["table6"], tmp_path))
+    smaller = dict(config, group_size=4)  # 4 runs per job: an ensemble of another size
+    assert all(CostModel(smaller, "quick", tmp_path).estimate(j).source == "bench.json"
+               for j in pending_jobs(smaller, ["table6"], tmp_path))
+
+
 def test_wall_clock_gives_a_job_on_several_threads_that_many_cores():
     assert wall_clock_seconds([4, 3, 3, 2], 2, threads=2) == 12  # one job at a time
     assert wall_clock_seconds([4, 3, 3, 2], 4, threads=2) == 6
