@@ -86,22 +86,23 @@ def _read_benchmark(path: Path, column: str = "cpu_time") -> float | None:
         return None
 
 
-def _job_threads(job: Job, root: Path) -> int:
-    """The torch threads a finished job trained on (its meta.json; one before the option existed)."""
+def _first_meta(job: Job, root: Path) -> dict:
+    """meta.json of the job's first run ({} when it is missing or unreadable)."""
     try:
-        return int(json.loads((root / job.runs[0].run_dir / "meta.json").read_text()).get("threads") or 1)
+        return json.loads((root / job.runs[0].run_dir / "meta.json").read_text())
     except (OSError, ValueError):
-        return 1
+        return {}
+
+
+def _job_threads(job: Job, root: Path) -> int:
+    """The torch threads a finished job trained on (one before the option existed)."""
+    return int(_first_meta(job, root).get("threads") or 1)
 
 
 def _steps_benchmarked(job: Job, steps: int, root: Path) -> int:
     """Training steps the job's benchmark file covers: a job resumed from a checkpoint is benchmarked
     from the resume on (Snakemake times the invocation that finished it), so its earlier steps are not in it."""
-    try:
-        meta = json.loads((root / job.runs[0].run_dir / "meta.json").read_text())
-    except (OSError, ValueError):
-        return steps
-    return max(0, steps - int(meta.get("resumed_from_step") or 0))
+    return max(0, steps - int(_first_meta(job, root).get("resumed_from_step") or 0))
 
 
 def _kind(job: Job) -> tuple:
