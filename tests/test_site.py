@@ -856,3 +856,60 @@ def test_provenance_page_names_the_cpu_each_run_trained_on(tmp_path):
     machines = (tmp_path / "site/provenance.md").read_text().split('id="machines"')[1].split("</table>")[0]
     assert "<td>Linux-a</td><td>—</td><td>AMD EPYC, family 25, model 17, avx512</td>" in machines
     assert "<td>Linux-b</td><td>—</td><td>— (not recorded before this field)</td>" in machines
+
+
+def test_cost_is_read_from_the_jobs_that_trained_the_runs_and_grouped_by_cpu(tmp_path):
+    """Figure 6 trains one run per job (`--config group_size=1`) while the scale groups 5: the site
+    finds each run's own benchmark file through its meta.json's ensemble size, and the provenance
+    page and jobs.csv say which CPU each job ran on; a resumed job counts towards the rate only."""
+    import json
+
+    import yaml
+
+    from ipl.plan import plan_jobs
+    from ipl.site.provenance import cost_by_cpu, write_job_index
+    from ipl.site.render import ARTIFACT_BY_ID, Evidence, artifact_status, render_site
+
+    repo = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    config["scale"] = "paper"
+    single = plan_jobs({**config, "group_size": 1}, "paper")
+    lam2 = [j for j in single if j.runs[0].method == "ipl_iql" and "lam2" in j.runs[0].run_dir
+            and j.runs[0].query_size == 500][:2]
+    assert len(lam2) == 2 and all(len(j.runs) == 1 for j in lam2)
+    cpu = {"cpu_model": "Intel Xeon", "cpu_family": "6", "cpu_model_number": "106", "cpu_vector": "avx512"}
+    # Job 0 ran whole: 200k steps in 8,000 s (25 steps/s); job 1 resumed at step 100k: 100k in 2,000 s.
+    for job, wall, cpu_time, resumed in ((lam2[0], 8000.0, 15000.0, None), (lam2[1], 2000.0, 3900.0, 100000)):
+        folder = tmp_path / job.runs[0].run_dir
+        folder.mkdir(parents=True)
+        (folder / "curve.csv").write_text("step,success_rate\n0,0.0\n")
+        (folder / "meta.json").write_text(json.dumps({
+            "steps": 200000, "threads": 2, "ensemble_members": 1, "resumed_from_step": resumed,
+            "machine": cpu, "dataset": job.dataset, "finished_utc": "2026-12-22T10:00:00+00:00"}))
+        bench = tmp_path / f"results/benchmarks/paper/train/{job.name}.tsv"
+        bench.parent.mkdir(parents=True, exist_ok=True)
+        bench.write_text(f"s\th:m:s\tmax_rss\tcpu_time\n{wall}\t0:00:00\t700.0\t{cpu_time}\n")
+
+    status = artifact_status(tmp_path, config, Evidence(tmp_path, config), ARTIFACT_BY_ID["fig6_metaworld"])
+    assert status["cost"]["jobs"] == status["cost"]["jobs_measured"] == 2
+    assert status["cost"]["cpu_seconds"] == 18900.0
+    rows = cost_by_cpu([status])
+    assert len(rows) == 1
+    row = rows[0]
+    assert (row["method"], row["arch"], row["runs"], row["threads"]) == ("ipl_iql", "3x256", 1, 2)
+    assert row["cpu"] == "Intel Xeon (Ice Lake server), family 6 model 106, avx512"
+    assert (row["jobs"], row["whole"]) == (2, 1)
+    assert row["steps_per_second"] == (25.0, 50.0)  # 200k / 8,000 s whole; 100k / 2,000 s after resuming
+    assert row["wall_seconds"] == (8000.0, 8000.0) and row["cpu_seconds"] == (15000.0, 15000.0)
+
+    write_job_index(tmp_path / "jobs.csv", [status])
+    jobs = pd.read_csv(tmp_path / "jobs.csv").set_index("job")
+    assert jobs.loc[lam2[1].name, "resumed_from_step"] == 100000
+    assert (jobs["cpu_model_number"] == 106).all() and (jobs["threads"] == 2).all()
+
+    shutil.copytree(repo / "workflow/resources", tmp_path / "workflow/resources")
+    render_site(tmp_path, config, repo / "workflow/templates", tmp_path / "site",
+                tmp_path / "workflow/resources/discrepancies.yaml")
+    table = (tmp_path / "site/provenance.md").read_text().split('id="cost-by-cpu"')[1].split("</table>")[0]
+    assert ("<td>Intel Xeon (Ice Lake server), family 6 model 106, avx512</td><td class=\"num\">2 (1)</td>"
+            "<td class=\"num\">25 – 50</td><td class=\"num\">2 h 13 min</td><td class=\"num\">4.17</td>") in table

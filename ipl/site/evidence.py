@@ -165,22 +165,56 @@ class Evidence:
         counts = {v: sum(r["done"] for r in self.runs(experiments, scale, v)) for v in self.variants()}
         return max(counts, key=lambda v: (counts[v], v == preferred))
 
-    def jobs_of(self, runs: list[dict], scale: str, variant: str) -> list[dict]:
-        key = (scale, variant)
+    def _job_index(self, scale: str, variant: str, group_size: int | None) -> dict[str, object]:
+        """run folder -> its planned job, at the configured grouping (None) or ``group_size`` runs per job."""
+        key = (scale, variant, group_size)
         if key not in self._jobs:
-            index = {}
-            for job in plan_jobs(self._config_for(variant), scale):
-                for run in job.runs:
-                    index[run.run_dir] = job
-            self._jobs[key] = index
+            config = self._config_for(variant)
+            if group_size is not None:
+                config["group_size"] = group_size
+            self._jobs[key] = {run.run_dir: job for job in plan_jobs(config, scale) for run in job.runs}
+        return self._jobs[key]
+
+    def job_of(self, run: dict, scale: str, variant: str):
+        """The job that trained a run: the configured grouping's, unless the run's meta.json says it
+        trained in an ensemble of another size (e.g. Figure 6 with ``--config group_size=1``); then the
+        job of that grouping, whose benchmark file is the one its training wrote."""
+        planned = self._job_index(scale, variant, None).get(run["run_dir"])
+        members = (run.get("meta") or {}).get("ensemble_members")
+        if planned is not None and members and len(planned.runs) != int(members):
+            trained = self._job_index(scale, variant, int(members)).get(run["run_dir"])
+            if trained is not None and len(trained.runs) == int(members):
+                return trained
+        return planned
+
+    def jobs_of(self, runs: list[dict], scale: str, variant: str) -> list[dict]:
         jobs = {}
         for run in runs:
-            job = self._jobs[key].get(run["run_dir"])
-            if job is not None and job.name not in jobs:
+            job = self.job_of(run, scale, variant)
+            if job is None:
+                continue
+            if job.name not in jobs:
                 bench_path = f"results/benchmarks/{scale}/train/{job.name}.tsv"
+                first = job.runs[0]
                 jobs[job.name] = {"name": job.name, "runs": len(job.runs), "benchmark": bench_path,
-                                  "cost": read_benchmark(self.root / bench_path)}
+                                  "cost": read_benchmark(self.root / bench_path), "task": first.task,
+                                  "method": first.method, "arch": first.arch, "variant": first.variant,
+                                  "precision": first.precision, **_machine_of(None)}
+            if run["done"] and jobs[job.name]["cpu_model"] is None:
+                jobs[job.name].update(_machine_of(run["meta"]))
         return list(jobs.values())
+
+
+def _machine_of(meta: dict | None) -> dict:
+    """Where and how a job trained, from one of its finished runs' meta.json (the runs of one job
+    train in one process, so any of them tells): the CPU, torch threads, and the step it resumed from
+    (its benchmark file times only that last attempt)."""
+    meta = meta or {}
+    machine = meta.get("machine") or {}
+    return {"cpu_model": machine.get("cpu_model"), "cpu_family": machine.get("cpu_family"),
+            "cpu_model_number": machine.get("cpu_model_number"), "cpu_vector": machine.get("cpu_vector"),
+            "threads": meta.get("threads"), "steps": meta.get("steps"),
+            "resumed_from_step": meta.get("resumed_from_step")}
 
 
 def artifact_cost(jobs: list[dict], datasets: list[dict]) -> dict:

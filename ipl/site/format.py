@@ -62,6 +62,14 @@ def fmt_hours(seconds) -> str:
     return f"{hours:.3f}" if hours < 0.1 else f"{hours:.2f}" if hours < 10 else f"{hours:.1f}"
 
 
+def fmt_duration(seconds) -> str:
+    """Wall-clock seconds -> "2 h 10 min" / "54 min" (to the minute)."""
+    if is_missing(seconds):
+        return "—"
+    hours, minutes = divmod(round(float(seconds) / 60), 60)
+    return f"{hours} h {minutes:02d} min" if hours else f"{minutes} min"
+
+
 def method_label(method: str) -> str:
     return METHOD_LABELS.get(method, method)
 

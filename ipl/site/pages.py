@@ -33,6 +33,7 @@ from .findings import load_findings
 from .format import (
     MISSING,
     fmt,
+    fmt_duration,
     fmt_general,
     fmt_hours,
     fmt_int,
@@ -45,7 +46,7 @@ from .format import (
     short_rev,
 )
 from .hyperparameters import hparam_sources, official_changes, official_code_context
-from .provenance import copy_downloads, external_files, versions
+from .provenance import copy_downloads, cost_by_cpu, external_files, versions
 from .status import artifact_status, run_protocol, scale_description
 
 PAPER_URL = "https://arxiv.org/abs/2305.15363"
@@ -57,7 +58,7 @@ def environment(templates: Path) -> jinja2.Environment:
                              keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True,
                              autoescape=False)
     env.filters.update(num=fmt, pm=fmt_pm, signed=fmt_signed, steps=fmt_steps, int=fmt_int, hours=fmt_hours,
-                       method=method_label, rev=short_rev, missing=is_missing, g=fmt_general, when=fmt_when)
+                       duration=fmt_duration, method=method_label, rev=short_rev, missing=is_missing, g=fmt_general, when=fmt_when)
     env.tests["missing"] = is_missing
     env.globals.update(paper_url=PAPER_URL, MISSING=MISSING)
     return env
@@ -338,6 +339,7 @@ def _provenance_page(pages: Pages, root: Path, config: dict, statuses: list[dict
     for dataset in datasets:
         dataset["artifacts"] = [s["title"] for s in statuses if any(d["path"] == dataset["path"] for d in s["datasets"])]
     pages.write("provenance.md", "provenance.md.j2", versions=versions(statuses), downloads=downloads,
+                cost_by_cpu=cost_by_cpu(statuses),
                 datasets=datasets, external=external_files(statuses),
                 seeds={s["id"]: distinct_values(s["runs"], lambda r: int(r["seed"])) for s in statuses if s["done"]},
                 data_seed=config["data_seed"], n_runs=n_runs,

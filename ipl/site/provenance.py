@@ -67,6 +67,54 @@ def write_run_index(path: Path, statuses: list[dict]) -> int:
     return len(frame)
 
 
+# Microarchitectures of the (family, model) pairs /proc/cpuinfo reports on the CPUs this suite has
+# trained on or is likely to meet; a cloud "AMD EPYC" or "Intel Xeon Processor" name hides which.
+CPU_GENERATIONS = {("6", "85"): "Skylake/Cascade Lake server", ("6", "106"): "Ice Lake server",
+                   ("6", "143"): "Sapphire Rapids", ("6", "207"): "Emerald Rapids", ("23", "1"): "Zen 1",
+                   ("23", "49"): "Zen 2", ("25", "1"): "Zen 3", ("25", "17"): "Zen 4", ("26", "2"): "Zen 5"}
+
+
+def cpu_label(job: dict) -> str:
+    """"AMD EPYC (Zen 4), family 25 model 17, avx512" from a job's CPU columns."""
+    generation = CPU_GENERATIONS.get((str(job["cpu_family"]), str(job["cpu_model_number"])))
+    return (f"{job['cpu_model']}{f' ({generation})' if generation else ''}, family {job['cpu_family']} "
+            f"model {job['cpu_model_number']}, {job['cpu_vector'] or 'no AVX'}")
+
+
+JOB_MACHINE_COLUMNS = ["task", "method", "arch", "variant", "precision", "steps", "threads", "resumed_from_step",
+                       "cpu_model", "cpu_family", "cpu_model_number", "cpu_vector"]
+
+
+def cost_by_cpu(statuses: list[dict]) -> list[dict]:
+    """The measured training jobs grouped by what sets their speed (scale, method, network, precision,
+    runs per job, torch threads) and the CPU they ran on, so a user can see what one job of a kind
+    costs on a CPU like theirs. Jobs without a recorded CPU (trained before meta.json had one) or
+    without a benchmark file are left out. A resumed job's benchmark times only its last attempt, so
+    wall-clock and CPU ranges are of the whole (never resumed) jobs; the training rate (steps per
+    second of each run) counts every job, over the steps its last attempt trained."""
+    jobs = {}
+    for status in statuses:
+        for job in status["jobs"]:
+            if job.get("cpu_model") and job["cost"] and job["cost"]["seconds"] > 0 and job.get("steps"):
+                jobs[job["name"]] = {**job, "scale": status["scale"]}
+    groups: dict[tuple, list[dict]] = {}
+    for job in jobs.values():
+        cpu = cpu_label(job)
+        key = (job["scale"], job["method"], job["arch"], job["precision"], job["runs"], job["threads"], cpu)
+        groups.setdefault(key, []).append(job)
+    rows = []
+    for (scale, method, arch, precision, runs, threads, cpu), members in sorted(groups.items(), key=str):
+        whole = [j for j in members if not j.get("resumed_from_step")]
+        rates = [(j["steps"] - (j.get("resumed_from_step") or 0)) / j["cost"]["seconds"] for j in members]
+        span = lambda values: (min(values), max(values)) if values else None
+        rows.append({"scale": scale, "method": method, "arch": arch, "precision": precision, "runs": runs,
+                     "threads": threads, "cpu": cpu, "jobs": len(members), "whole": len(whole),
+                     "wall_seconds": span([j["cost"]["seconds"] for j in whole]),
+                     "cpu_seconds": span([j["cost"]["cpu_seconds"] for j in whole]),
+                     "steps_per_second": span(rates)})
+    return rows
+
+
 def write_job_index(path: Path, statuses: list[dict]) -> None:
     rows = {}
     for status in statuses:
@@ -76,11 +124,12 @@ def write_job_index(path: Path, statuses: list[dict]) -> None:
                 "job": job["name"], "scale": status["scale"], "artifacts": [], "runs": job["runs"],
                 "benchmark": job["benchmark"], "wall_seconds": cost.get("seconds"),
                 "cpu_seconds": cost.get("cpu_seconds"), "max_rss_mb": cost.get("max_rss_mb"),
+                **{k: job.get(k) for k in JOB_MACHINE_COLUMNS},
             })
             row["artifacts"].append(status["id"])
     frame = pd.DataFrame(list(rows.values()),
                          columns=["job", "scale", "artifacts", "runs", "benchmark", "wall_seconds", "cpu_seconds",
-                                  "max_rss_mb"])
+                                  "max_rss_mb", *JOB_MACHINE_COLUMNS])
     frame["artifacts"] = frame["artifacts"].map(lambda a: " ".join(a) if isinstance(a, list) else a)
     frame.to_csv(path, index=False)
 
@@ -120,6 +169,6 @@ def copy_downloads(root: Path, config: dict, statuses: list[dict], folder: Path)
     n_runs = write_run_index(folder / "runs.csv", statuses)
     write_job_index(folder / "jobs.csv", statuses)
     downloads.append({"name": "runs.csv", "source": f"generated: one row per finished run ({n_runs})", "bytes": None})
-    downloads.append({"name": "jobs.csv", "source": "generated: one row per training job, with its benchmark",
-                      "bytes": None})
+    downloads.append({"name": "jobs.csv", "bytes": None,
+                      "source": "generated: one row per training job, with its benchmark and the CPU it ran on"})
     return downloads, n_runs
