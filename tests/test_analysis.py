@@ -354,6 +354,20 @@ def test_table2_paper_columns_empty(tmp_path):
     assert (ipl.n_seeds, ipl.paper_stat_mean, ipl.paper_stat_step) == (1, pytest.approx(90.0), 5000)
 
 
+def test_late_statistic_averages_the_last_quarter_of_training():
+    # Steps 0..8000 every 1000: the last quarter is after step 6000, i.e. steps 7000 and 8000.
+    # Seed 1 (0.5 + 1.0) / 2 = 75%, seed 2 (0.0 + 0.5) / 2 = 25% -> mean 50, std (ddof 0) 25.
+    curve = {1: [0.0] * 7 + [0.5, 1.0], 2: [0.9] * 7 + [0.0, 0.5]}
+    cell = pd.DataFrame([{"seed": seed, "step": 1000 * i, "success_rate": v}
+                         for seed, values in curve.items() for i, v in enumerate(values)])
+    late = stats.late_statistic(cell)
+    assert (late.mean, late.std, late.k, late.first_step) == (pytest.approx(50.0), pytest.approx(25.0), 2, 7000)
+    # A curve with one evaluation after step 0 still averages that one.
+    assert stats.late_statistic(cell[cell.step <= 1000]).k == 1
+    with pytest.raises(ValueError, match="fraction"):
+        stats.late_statistic(cell, fraction=0)
+
+
 def test_controls_and_ablation_tables(tmp_path):
     controls = synthetic_runs(
         tmp_path / "c",
@@ -372,6 +386,10 @@ def test_controls_and_ablation_tables(tmp_path):
     atable = tables.ablation_table(pd.concat([controls, ablation], ignore_index=True), "lam")
     assert list(atable["lam"]) == [0.5, 2.0]
     assert list(atable["paper_stat_mean"]) == [pytest.approx(30.0), pytest.approx(60.0)]
+    # Three evaluations: the last quarter is the last one.
+    assert list(atable["late_mean"]) == [pytest.approx(30.0), pytest.approx(60.0)]
+    assert list(atable["late_evaluations"]) == [1, 1]
+    assert list(tables.ablation_table(controls, "lam").columns)[-5:] == [*stats.LATE_STAT_COLUMNS, "metric"]
 
 
 def test_write_csv_atomic(tmp_path):

@@ -834,6 +834,19 @@ def test_published_lambda_sweep_is_drawn_alone(published_quick):
     assert "partial" in home.split('<tr data-artifact="fig6_metaworld">')[1].split("</tr>")[0]
 
 
+def test_published_figure_page_shows_its_findings_and_the_last_quarter(published_quick):
+    """Figure pages carry "What we found" from findings.yaml too, and the λ table its last-quarter column."""
+    repo, out = published_quick
+    page = (out / "figures/fig6_metaworld.md").read_text()
+    assert "## What we found" in page and 'data-finding="drawer-open-ipl-lambda-paper"' in page
+    assert "From `results/paper/fig6_lambda.csv`" in page
+    if (repo / "results/quick/fig6_lambda.csv").is_file():
+        table = page.split('data-table="fig6_lambda"')[1].split("</table>")[0]
+        assert "<th>Last quarter</th>" in table
+    # A page without findings has no empty section.
+    assert "What we found" not in (out / "figures/fig3.md").read_text()
+
+
 def test_published_findings_tables_escape_their_cells(published_quick):
     """A finding's data file may hold '<' or '&' (a threshold, a formula): the page escapes them."""
     _repo, out = published_quick

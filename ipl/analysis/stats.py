@@ -186,6 +186,32 @@ def last_k_statistic(curves: pd.DataFrame, k: int = DEFAULT_LAST_K, metric: str 
     )
 
 
+# Figure 6's ablation tables also give the level of the last quarter of training: one checkpoint of 20
+# episodes is noisy, and a run that peaks early and falls back is judged by where it settles.
+LATE_FRACTION = 0.25
+LATE_STAT_COLUMNS = ("late_mean", "late_std", "late_first_step", "late_evaluations")
+
+
+def late_statistic(curves: pd.DataFrame, metric: str = DEFAULT_METRIC, fraction: float = LATE_FRACTION) -> LastKStatistic:
+    """:func:`last_k_statistic` over the evaluations after step (1 − ``fraction``) · (last step): at
+    200k steps evaluated every 2,500, the 20 from 152,500 to 200,000 (at least the last one)."""
+    if not 0 < fraction <= 1:
+        raise ValueError(f"fraction must be in (0, 1], got {fraction}")
+    steps = metric_matrix(curves, metric).index
+    k = int((steps > (1 - fraction) * steps[-1]).sum())
+    return last_k_statistic(curves, max(k, 1), metric)
+
+
+def late_table(df: pd.DataFrame, by: Sequence[str], metric: str = DEFAULT_METRIC,
+               fraction: float = LATE_FRACTION) -> pd.DataFrame:
+    """One row per group of ``by`` with ``LATE_STAT_COLUMNS`` (see :func:`late_statistic`)."""
+    def statistics(cell):
+        late = late_statistic(cell, metric, fraction)
+        return {"late_mean": late.mean, "late_std": late.std, "late_first_step": late.first_step,
+                "late_evaluations": late.k}
+    return _grouped(df, by, statistics, LATE_STAT_COLUMNS, ("late_first_step", "late_evaluations"))
+
+
 def seed_scores_at(curves: pd.DataFrame, step: int, metric: str = DEFAULT_METRIC) -> np.ndarray:
     """Each seed's metric (in percent) at ``step``, ordered by seed."""
     factor = _check_metric(metric)

@@ -24,9 +24,10 @@ from .stats import (
     benchmark_cell_table,
     cell_table,
     infer_metric,
+    late_table,
 )
 from .stats import AGREES, DIFFERS, INCONCLUSIVE, NO_PAPER_VALUE, NO_RUNS, compare_means  # noqa: F401
-from .stats import PAPER_SEEDS, standard_error, welch_interval
+from .stats import LATE_STAT_COLUMNS, PAPER_SEEDS, standard_error, welch_interval
 
 PAPER_RESULTS_CSV = Path(__file__).resolve().parents[2] / "workflow" / "resources" / "paper_results.csv"
 PAPER_COLUMNS = ("table", "task", "method", "arch", "query_size", "mean", "std", "source")
@@ -232,7 +233,8 @@ def ablation_table(
     """Sensitivity to ``param`` ("lam" or "reward_steps"): one row per cell and parameter value.
 
     ``metric`` defaults to the runs' headline metric (the D4RL normalised score for the D4RL
-    ablations, the success rate otherwise); the table's ``metric`` column names it.
+    ablations, the success rate otherwise); the table's ``metric`` column names it. Besides the cell
+    statistics, ``late_*`` give the mean over the last quarter of training (:func:`late_statistic`).
     """
     if experiment is None:
         if param not in ABLATION_EXPERIMENTS:
@@ -242,7 +244,14 @@ def ablation_table(
         raise ValueError(f"curves have no column {param!r}")
     data, resolved_scale = _select(df_curves, experiment, scale)
     metric = metric or (infer_metric(data) if not data.empty else DEFAULT_METRIC)
-    table = _statistics(data, CELL_KEYS + [param], resolved_scale, n_resamples, seed, metric)
+    keys = CELL_KEYS + [param]
+    table = _statistics(data, keys, resolved_scale, n_resamples, seed, metric)
+    if data.empty:
+        for column in LATE_STAT_COLUMNS:
+            table[column] = pd.Series(dtype=float)
+    else:
+        table = table.merge(_normalise_keys(late_table(_normalise_keys(data, keys), keys, metric), keys),
+                            on=keys, how="left")
     table["metric"] = metric
     return table
 

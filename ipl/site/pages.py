@@ -12,7 +12,8 @@ import jinja2
 import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
-from ipl.analysis.stats import AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, MAX_HALF_WIDTH, VERDICT_RULE
+from ipl.analysis.stats import (AGREE_TOLERANCE, DEFAULT_BOOTSTRAP_SEED, DEFAULT_N_RESAMPLES, LATE_STAT_COLUMNS,
+                                MAX_HALF_WIDTH, VERDICT_RULE)
 from ipl.analysis.tables import (ABOVE, BELOW, CLAIM_RULE, LEVEL, PRECISION_RULE, claim_summary, claim_table,
                                  precision_verdicts)
 from ipl.cost import measured_against_projection
@@ -324,11 +325,14 @@ def _figure_page(pages: Pages, root: Path, status: dict, discrepancies: Path) ->
     for name in FIGURE_CURVES[status["id"]] if status["id"].startswith("fig6") else ():
         param, label = ABLATIONS[name]
         table = read_table(root, name, status["scale"])
+        if table is not None:  # a table made before it had the last-quarter columns shows them as missing
+            table = table.reindex(columns=[*table.columns, *(c for c in LATE_STAT_COLUMNS if c not in table)])
         ablations.append({"name": name, "param": param, "label": label, "metric": _metric_label(table),
                           "rows": _cell_rows(table, (param,)) if table is not None else []})
     pages.write(status["page"], "figure.md.j2", status=status, figure=status["figure"],
                 protocol=run_protocol(status["runs"]), ablations=ablations,
-                environments=_environment_notes(discrepancies, status["id"]))
+                environments=_environment_notes(discrepancies, status["id"]),
+                findings=load_findings(root, status["id"]))
 
 
 def _provenance_page(pages: Pages, root: Path, config: dict, statuses: list[dict], downloads: list[dict],

@@ -537,3 +537,34 @@ findings:
       file (a reading of the source, not a measurement), with the file and commit of every row.
     evidence:
       file: workflow/resources/metaworld_v2_v3.csv
+  - id: drawer-open-ipl-lambda-paper
+    page: fig6_metaworld
+    title: "Drawer-open, IPL's λ at the paper's protocol: where the runs settle does not depend on λ, and every λ peaks early and falls back"
+    text: >-
+      The paper says IPL is "relatively consistent across different values of λ". On drawer-open with 500
+      queries (IPL-IQL 3x256, 200k steps, 20 evaluation episodes every 2,500 steps; the table below is the
+      measurement) that holds for λ = 0.5, 1 and 2, in a shape the paper's statistic does not show. Every
+      seed of every λ first reaches 50% success between 7,500 and 25,000 steps, and each seed's best
+      checkpoint is at 80-100% (the per-seed curves are in results/paper/curves/fig6_lambda.csv); then the
+      policies fall back. Over the last quarter of training (steps 152,500 to 200,000) the three values
+      settle at 35.4% (std 18.5 over seeds), 35.3% (6.1) and 38.3% (6.2; 4 of its 5 seeds so far), within
+      3 points of each other. The best checkpoint of the mean curve, the paper's statistic, is at 56-71% and
+      comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
+      ranges from 26% to 52.5% across λ, a spread that the last-quarter means show to be the noise of
+      single checkpoints. Figure 6 is a plot without numbers in the paper's source, so these cells get no
+      verdict. λ = 0.1 and 4, and MR's reward-steps panel, are not run yet.
+    evidence:
+      file: results/paper/fig6_lambda.csv
+      command: snakemake --cores 2 results/fig6_lambda.csv --config scale=paper finished_only=True
+      require: [paper_stat_mean]
+      columns:
+        lam: λ
+        n_seeds: Seeds
+        paper_stat_mean: Best checkpoint of the mean (%)
+        paper_stat_std: Std over seeds
+        paper_stat_step: At step
+        final_mean: At 200k (%)
+        final_std: Std
+        late_mean: Last quarter (%)
+        late_std: Std over seeds
+        late_first_step: From step
