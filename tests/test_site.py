@@ -847,6 +847,18 @@ def test_published_figure_page_shows_its_findings_and_the_last_quarter(published
     assert "What we found" not in (out / "figures/fig3.md").read_text()
 
 
+def test_published_cost_by_cpu_counts_jobs_of_scales_no_page_shows(published_quick):
+    """The precision check's page shows the quick scale; its paper-scale bf16 jobs cost too and are listed."""
+    repo, out = published_quick
+    if not (repo / "results/paper/precision_check.csv").is_file():
+        pytest.skip("no paper-scale precision check in this checkout")
+    table = (out / "provenance.md").read_text().split('id="cost-by-cpu"')[1].split("</table>")[0]
+    assert re.search(r"<tr><td>paper</td><td>[^<]*3x256</td><td>bf16</td>", table)
+    jobs = pd.read_csv(out / "assets/downloads/jobs.csv")
+    assert ((jobs["scale"] == "paper") & (jobs["precision"] == "bf16") & jobs["artifacts"].str.contains("precision")).any()
+    assert not jobs["job"].duplicated().any()
+
+
 def test_published_findings_tables_escape_their_cells(published_quick):
     """A finding's data file may hold '<' or '&' (a threshold, a formula): the page escapes them."""
     _repo, out = published_quick

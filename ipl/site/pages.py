@@ -48,7 +48,7 @@ from .format import (
 )
 from .hyperparameters import hparam_sources, official_changes, official_code_context
 from .provenance import copy_downloads, cost_by_cpu, external_files, versions
-from .status import artifact_status, run_protocol, scale_description
+from .status import artifact_status, jobs_at_other_scales, run_protocol, scale_description
 
 PAPER_URL = "https://arxiv.org/abs/2305.15363"
 FIGURE_ASSETS = "assets/figures"
@@ -99,7 +99,9 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
     for status in statuses:
         status["images"] = _copy_images(root, status, out_dir / FIGURE_ASSETS)
         status["other_scale_cells"] = _other_scale_cells(root, status) if status["id"] in ("table6", "table2", "controls") else []
-    downloads, n_runs = copy_downloads(root, config, statuses, out_dir / "assets" / "downloads")
+    # Jobs measured at every scale, not only at the one each page shows: what costs what on which CPU.
+    measured = statuses + [other for s in statuses for other in jobs_at_other_scales(evidence, config, s)]
+    downloads, n_runs = copy_downloads(root, config, statuses, out_dir / "assets" / "downloads", measured)
     pages = Pages(environment(templates), out_dir, _common_context(config, statuses, by_id, registry, built_utc))
 
     pages.write("index.md", "index.md.j2", verdict_summary=_verdict_summary(statuses),
@@ -113,7 +115,7 @@ def render_site(root: Path, config: dict, templates: Path, out_dir: Path, discre
     for fig in FIGURES:
         _figure_page(pages, root, by_id[fig], discrepancies)
     pages.write("official-code.md", "official_code.md.j2", **official_code_context(root, discrepancies, statuses))
-    _provenance_page(pages, root, config, statuses, downloads, n_runs)
+    _provenance_page(pages, root, config, statuses, downloads, n_runs, measured)
     return pages.written
 
 
@@ -336,14 +338,14 @@ def _figure_page(pages: Pages, root: Path, status: dict, discrepancies: Path) ->
 
 
 def _provenance_page(pages: Pages, root: Path, config: dict, statuses: list[dict], downloads: list[dict],
-                     n_runs: int) -> None:
+                     n_runs: int, measured: list[dict]) -> None:
     """Versions, machines, seeds, datasets, external files, cost, downloads and the benchmark."""
     unique_runs = list({r["run_dir"]: r for s in statuses for r in s["runs"] if r["done"]}.values())
     datasets = run_datasets(root, unique_runs)
     for dataset in datasets:
         dataset["artifacts"] = [s["title"] for s in statuses if any(d["path"] == dataset["path"] for d in s["datasets"])]
     pages.write("provenance.md", "provenance.md.j2", versions=versions(statuses), downloads=downloads,
-                cost_by_cpu=cost_by_cpu(statuses),
+                cost_by_cpu=cost_by_cpu(measured),
                 datasets=datasets, external=external_files(statuses),
                 seeds={s["id"]: distinct_values(s["runs"], lambda r: int(r["seed"])) for s in statuses if s["done"]},
                 data_seed=config["data_seed"], n_runs=n_runs,

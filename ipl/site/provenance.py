@@ -145,9 +145,11 @@ def external_files(statuses: list[dict]) -> list[dict]:
 
 
 
-def copy_downloads(root: Path, config: dict, statuses: list[dict], folder: Path) -> tuple[list[dict], int]:
+def copy_downloads(root: Path, config: dict, statuses: list[dict], folder: Path,
+                   job_statuses: list[dict] | None = None) -> tuple[list[dict], int]:
     """Every results CSV (at the scale its page shows), the paper's numbers, bench.json, and the run
-    and job indexes, into ``folder``; returns the rows of the Downloads table and the number of runs."""
+    and job indexes, into ``folder``; returns the rows of the Downloads table and the number of runs.
+    ``job_statuses`` (default ``statuses``) may add the jobs of scales the pages do not show."""
     downloads = []
 
     def offer(source: Path, name: str, shown: str):
@@ -167,7 +169,7 @@ def copy_downloads(root: Path, config: dict, statuses: list[dict], folder: Path)
     if bench_json.is_file():
         offer(bench_json, "bench.json", "results/bench/bench.json")
     n_runs = write_run_index(folder / "runs.csv", statuses)
-    write_job_index(folder / "jobs.csv", statuses)
+    write_job_index(folder / "jobs.csv", statuses if job_statuses is None else job_statuses)
     downloads.append({"name": "runs.csv", "source": f"generated: one row per finished run ({n_runs})", "bytes": None})
     downloads.append({"name": "jobs.csv", "bytes": None,
                       "source": "generated: one row per training job, with its benchmark and the CPU it ran on"})

@@ -184,6 +184,21 @@ def artifact_status(root: Path, config: dict, evidence: Evidence, artifact: Arti
     return info
 
 
+def jobs_at_other_scales(evidence: Evidence, config: dict, status: dict) -> list[dict]:
+    """The training jobs of an artifact's finished runs at the scales its page does not show (the
+    precision check's page shows the quick scale; its paper-scale jobs were measured too), each scale as
+    a status-like ``{"id", "scale", "jobs"}`` for the cost-by-CPU table and jobs.csv."""
+    found = []
+    for scale in status["other_scales"]:
+        if scale not in config["scales"]:
+            continue
+        variant = evidence.pick_variant(status["artifact"].experiments, scale)
+        done = [r for r in evidence.runs(status["artifact"].experiments, scale, variant) if r["done"]]
+        if done:
+            found.append({"id": status["id"], "scale": scale, "jobs": evidence.jobs_of(done, scale, variant)})
+    return found
+
+
 def _state(info: dict, artifact: Artifact, parts: list[str], done: int, planned: int, no_data: str | None) -> dict:
     """The status-matrix state and its reason. "reproduced" only at the paper's protocol, with every
     run finished and, for a table compared with the paper, every compared cell agreeing."""
