@@ -550,8 +550,8 @@ findings:
       settle at 35.4% (std 18.5 over seeds), 35.3% (6.1) and 38.3% (6.2; 4 of its 5 seeds so far), within
       3 points of each other. The best checkpoint of the mean curve, the paper's statistic, is at 56-71% and
       comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
-      ranges from 26% to 52.5% across λ, a spread that the last-quarter means show to be the noise of
-      single checkpoints. Figure 6 is a plot without numbers in the paper's source, so these cells get no
+      ranges from 26% to 52.5% across λ, a spread the last-quarter means do not have: it belongs to
+      the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
       verdict. λ = 0.1 and 4, and MR's reward-steps panel, are not run yet.
     evidence:
       file: results/paper/fig6_lambda.csv
