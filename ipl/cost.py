@@ -5,10 +5,11 @@
 
 Only the training jobs that still have an unfinished run are counted (a finished run has its
 curve.csv and meta.json). Each job is projected from, in order of preference:
-  1. a finished job of the same kind (scale, task, method, network, variant, data source, precision
-     and number of runs; ``_kind``): its Snakemake benchmark file
-     (results/benchmarks/<scale>/train/<job>.tsv) gives CPU seconds per run-step, which includes
-     that job's own evaluation and early stop;
+  1. finished jobs of the same kind (scale, task, method, network, variant, data source, precision
+     and number of runs; ``_kind``): their Snakemake benchmark files
+     (results/benchmarks/<scale>/train/<job>.tsv) give CPU seconds per run-step, which include
+     those jobs' own evaluation and early stop; the median of those that ran on this machine's CPU
+     (family and model, from the runs' meta.json) when there are any, else of all of them;
   2. results/bench/bench.json (bench/run.py): the update's ms per seed-step of that method and
      network (ensemble rate for a job of several runs, the single-run rate for one), plus its
      evaluations at the measured env-steps/s of the task, at full episode length unless finished
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +34,7 @@ import yaml
 
 from ipl.config import ConfigError, deep_merge
 from ipl.plan import Job, plan_jobs, scale_schedule, suite_of
+from ipl.utils import cpu_description
 
 # Which experiments' runs a target is made of (as in workflow/rules/*.smk).
 TARGET_EXPERIMENTS = {
@@ -114,16 +117,42 @@ def _kind(job: Job) -> tuple:
             first.precision, len(job.runs))
 
 
-class CostModel:
-    """Rates measured on this machine: finished jobs' benchmark files, bench.json and run metas."""
+def _cpu_of(meta: dict) -> tuple[str, str] | None:
+    """(family, model) of the CPU a run trained on, from its meta.json (None before runs recorded it)."""
+    machine = meta.get("machine") or {}
+    if machine.get("cpu_family") and machine.get("cpu_model_number"):
+        return str(machine["cpu_family"]), str(machine["cpu_model_number"])
+    return None
 
-    def __init__(self, config: dict, scale: str, root: Path):
+
+def this_cpu() -> tuple[str, str] | None:
+    """(family, model) of the CPU this process runs on (None off Linux)."""
+    try:
+        described = cpu_description(Path("/proc/cpuinfo").read_text())
+    except OSError:
+        return None
+    return _cpu_of({"machine": described})
+
+
+@dataclass
+class MeasuredRate:
+    cpu: tuple[str, str] | None  # the CPU (family, model) the job ran on
+    cpu_seconds: float  # per run-step
+    wall_seconds: float | None  # per run-step
+
+
+class CostModel:
+    """Rates measured on this machine: finished jobs' benchmark files, bench.json and run metas.
+    ``cpu`` (family, model) is the CPU to project for, by default this one: jobs of a kind that ran
+    on it are preferred to those that ran elsewhere (a CPU generation can halve a job's time)."""
+
+    def __init__(self, config: dict, scale: str, root: Path, cpu: tuple[str, str] | None = None):
         self.config, self.scale, self.root = config, scale, root
+        self.cpu = this_cpu() if cpu is None else cpu
         bench = root / "results" / "bench" / "bench.json"
         self.bench = json.loads(bench.read_text()) if bench.is_file() else None
         self.threads = int(config.get("threads", 1))  # of the jobs to project
-        self.measured: dict[tuple, float] = {}  # (kind, threads) -> CPU seconds per run-step
-        self.measured_wall: dict[tuple, float] = {}  # (kind, threads) -> wall-clock seconds per run-step
+        self.measured: dict[tuple, list[MeasuredRate]] = {}  # (kind, threads) -> finished jobs' rates
         self.eval_fraction: dict[tuple, float] = {}  # (task, method) -> evaluated env steps / full length
         for job in plan_jobs(config, scale):
             if all(_finished(r.run_dir, root) for r in job.runs):
@@ -132,10 +161,23 @@ class CostModel:
                 steps = _steps_benchmarked(job, self._schedule(job)["steps"], root)
                 key = (_kind(job), _job_threads(job, root))
                 if cpu and steps:
-                    self.measured.setdefault(key, cpu / (len(job.runs) * steps))
-                    if wall:
-                        self.measured_wall.setdefault(key, wall / (len(job.runs) * steps))
+                    per_step = len(job.runs) * steps
+                    self.measured.setdefault(key, []).append(
+                        MeasuredRate(_cpu_of(_first_meta(job, root)), cpu / per_step, wall / per_step if wall else None))
                 self._learn_eval_fraction(job)
+
+    def _rate(self, key: tuple) -> tuple[float, float | None, str]:
+        """Median CPU and wall-clock seconds per run-step of the finished jobs of ``key``: of those that
+        ran on this CPU when there are any, else of all; and which those were, for the estimate's source."""
+        rates = self.measured[key]
+        here = [r for r in rates if self.cpu is not None and r.cpu == self.cpu]
+        chosen = here or rates
+        walls = [r.wall_seconds for r in chosen if r.wall_seconds is not None]
+        where = (f", on this CPU (family {self.cpu[0]} model {self.cpu[1]})" if here
+                 else ", on other CPUs" if any(r.cpu for r in rates) else "")
+        source = f"measured job{'s' if len(chosen) > 1 else ''} of the same kind ({len(chosen)}{where})"
+        return (float(statistics.median(r.cpu_seconds for r in chosen)),
+                float(statistics.median(walls)) if walls else None, source)
 
     def _schedule(self, job: Job) -> dict:
         return scale_schedule(self.config, self.scale, suite_of(job.runs[0].hparams))
@@ -176,14 +218,14 @@ class CostModel:
         threads = self.threads if use_measured else 1
         key = (_kind(job), threads)
         if use_measured and key in self.measured:
-            cpu = self.measured[key] * runs * steps
+            cpu_rate, wall_rate, source = self._rate(key)
             if threads == 1:
-                return JobEstimate(job.name, runs, cpu, "measured job of the same kind")
-            wall = self.measured_wall.get(key, self.measured[key]) * runs * steps
-            return JobEstimate(job.name, runs, cpu, f"measured job of the same kind on {threads} threads", wall)
+                return JobEstimate(job.name, runs, cpu_rate * runs * steps, source)
+            wall = (wall_rate if wall_rate is not None else cpu_rate) * runs * steps
+            return JobEstimate(job.name, runs, cpu_rate * runs * steps, f"{source}, on {threads} threads", wall)
         if use_measured and (_kind(job), 1) in self.measured:  # no speed-up from more threads assumed
-            return JobEstimate(job.name, runs, self.measured[(_kind(job), 1)] * runs * steps,
-                               "measured job of the same kind on one thread")
+            cpu_rate, _, source = self._rate((_kind(job), 1))
+            return JobEstimate(job.name, runs, cpu_rate * runs * steps, f"{source}, on one thread")
         first = job.runs[0]
         update_ms = self._update_ms(first.method, first.arch, runs)
         evaluation = ((self.bench or {}).get("evaluation") or {}).get(first.task)

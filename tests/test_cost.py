@@ -119,6 +119,35 @@ def test_a_finished_job_projects_only_jobs_of_its_precision_and_size(tmp_path):
                for j in pending_jobs(smaller, ["table6"], tmp_path))
 
 
+def test_jobs_that_ran_on_this_cpu_are_preferred(tmp_path):
+    """Finished jobs of one kind on two CPUs: a machine like one of them is projected from its own
+    (the median of them), any other from all of them; runs that recorded no CPU count as elsewhere."""
+    config = dict(CONFIG, scale="quick", group_size=3)
+    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
+                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
+    jobs = pending_jobs(config, ["table6"], tmp_path)
+    assert len(jobs) == 4
+    # 3 runs x 15,000 steps per job: 450 CPU-s is 0.01 s per run-step.
+    for job, cpu_seconds, machine in ((jobs[0], 450.0, {"cpu_family": "23", "cpu_model_number": "1"}),
+                                      (jobs[1], 900.0, {"cpu_family": "25", "cpu_model_number": "17"}),
+                                      (jobs[2], 1350.0, {})):
+        for run in job.runs:
+            folder = tmp_path / run.run_dir
+            folder.mkdir(parents=True)
+            (folder / "curve.csv").write_text("step,success_rate\n")
+            (folder / "meta.json").write_text(json.dumps({"eval_env_steps": 0, "machine": machine}))
+        bench = tmp_path / f"results/benchmarks/quick/train/{job.name}.tsv"
+        bench.parent.mkdir(parents=True, exist_ok=True)
+        bench.write_text(f"s\th:m:s\tmax_rss\tcpu_time\n100\t0:01:40\t900\t{cpu_seconds}\n")
+    last = jobs[3]
+    zen1 = CostModel(config, "quick", tmp_path, cpu=("23", "1")).estimate(last)
+    assert zen1.cpu_seconds == pytest.approx(450.0)
+    assert zen1.source == "measured job of the same kind (1, on this CPU (family 23 model 1))"
+    elsewhere = CostModel(config, "quick", tmp_path, cpu=("6", "106")).estimate(last)
+    assert elsewhere.cpu_seconds == pytest.approx(900.0)  # median of 450, 900 and 1,350
+    assert elsewhere.source == "measured jobs of the same kind (3, on other CPUs)"
+
+
 def test_wall_clock_gives_a_job_on_several_threads_that_many_cores():
     assert wall_clock_seconds([4, 3, 3, 2], 2, threads=2) == 12  # one job at a time
     assert wall_clock_seconds([4, 3, 3, 2], 4, threads=2) == 6
