@@ -859,6 +859,16 @@ def test_published_cost_by_cpu_counts_jobs_of_scales_no_page_shows(published_qui
     assert not jobs["job"].duplicated().any()
 
 
+def test_published_precision_intervals_stay_within_the_success_rate_range(published_quick):
+    """Three seeds' t-interval of a success rate reaches past 0 and 100 (the CSV keeps it); the page clips it."""
+    repo, out = published_quick
+    table = pd.read_csv(repo / "results/quick/precision_check.csv")
+    assert (table["fp32_ci_low"] < 0).any() and (table["fp32_ci_high"] > 100).any()  # what there is to clip
+    page = (out / "checks/precision.md").read_text()
+    bounds = [float(v) for pair in re.findall(r"\[(-?[\d.]+), (-?[\d.]+)\] @", page) for v in pair]
+    assert bounds and min(bounds) >= 0 and max(bounds) <= 100
+
+
 def test_published_findings_tables_escape_their_cells(published_quick):
     """A finding's data file may hold '<' or '&' (a threshold, a formula): the page escapes them."""
     _repo, out = published_quick
