@@ -97,15 +97,16 @@ def _first_meta(job: Job, root: Path) -> dict:
         return {}
 
 
-def _job_threads(job: Job, root: Path) -> int:
-    """The torch threads a finished job trained on (one before the option existed)."""
-    return int(_first_meta(job, root).get("threads") or 1)
+def _job_threads(meta: dict) -> int:
+    """The torch threads a finished job trained on, from its first run's meta (one before the option existed)."""
+    return int(meta.get("threads") or 1)
 
 
-def _steps_benchmarked(job: Job, steps: int, root: Path) -> int:
-    """Training steps the job's benchmark file covers: a job resumed from a checkpoint is benchmarked
-    from the resume on (Snakemake times the invocation that finished it), so its earlier steps are not in it."""
-    return max(0, steps - int(_first_meta(job, root).get("resumed_from_step") or 0))
+def _steps_benchmarked(meta: dict, steps: int) -> int:
+    """Training steps the job's benchmark file covers, from its first run's meta: a job resumed from a
+    checkpoint is benchmarked from the resume on (Snakemake times the invocation that finished it), so
+    its earlier steps are not in it."""
+    return max(0, steps - int(meta.get("resumed_from_step") or 0))
 
 
 def _kind(job: Job) -> tuple:
@@ -158,12 +159,13 @@ class CostModel:
             if all(_finished(r.run_dir, root) for r in job.runs):
                 benchmark = root / f"results/benchmarks/{scale}/train/{job.name}.tsv"
                 cpu, wall = _read_benchmark(benchmark), _read_benchmark(benchmark, "s")
-                steps = _steps_benchmarked(job, self._schedule(job)["steps"], root)
-                key = (_kind(job), _job_threads(job, root))
+                meta = _first_meta(job, root)  # read once: threads, resume step and CPU all come from it
+                steps = _steps_benchmarked(meta, self._schedule(job)["steps"])
+                key = (_kind(job), _job_threads(meta))
                 if cpu and steps:
                     per_step = len(job.runs) * steps
                     self.measured.setdefault(key, []).append(
-                        MeasuredRate(_cpu_of(_first_meta(job, root)), cpu / per_step, wall / per_step if wall else None))
+                        MeasuredRate(_cpu_of(meta), cpu / per_step, wall / per_step if wall else None))
                 self._learn_eval_fraction(job)
 
     def _rate(self, key: tuple) -> tuple[float, float | None, str]:
@@ -253,12 +255,13 @@ def measured_against_projection(config: dict, scale: str, root: Path, experiment
         if measured is None:
             continue
         first = job.runs[0]
-        threads = _job_threads(job, root)  # a job on more threads spends more CPU time: its own row
+        meta = _first_meta(job, root)
+        threads = _job_threads(meta)  # a job on more threads spends more CPU time: its own row
         row = rows.setdefault((first.task, first.method, first.arch, threads), {
             "task": first.task, "method": first.method, "arch": first.arch, "threads": threads, "jobs": 0, "runs": 0,
             "measured_cpu_seconds": 0.0, "projected_cpu_seconds": 0.0, "unprojected_jobs": 0, "resumed_jobs": 0})
         steps = model._schedule(job)["steps"]
-        benchmarked = _steps_benchmarked(job, steps, root)
+        benchmarked = _steps_benchmarked(meta, steps)
         row["jobs"] += 1
         row["runs"] += len(job.runs)
         row["resumed_jobs"] += benchmarked < steps
