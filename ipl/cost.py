@@ -15,6 +15,10 @@ curve.csv and meta.json). Each job is projected from, in order of preference:
      evaluations at the measured env-steps/s of the task, at full episode length unless finished
      runs of the same task and method recorded how many env steps their evaluations took;
   3. nothing: the job is counted as unknown and said so.
+With ``--time-here`` each kind of job's update is first timed on this machine, on random batches of
+the job's shapes and its threads (``ipl.update_timing``; a few seconds per kind, no dataset needed),
+and its evaluations added from bench.json: the projection for this CPU. A job whose environment's
+sizes are only in files that are not here falls back to the order above.
 Jobs that train on several threads (``--config threads=N``) are projected from a finished job of the
 kind that ran on as many threads (its wall-clock and CPU time); before one has, from the one-thread
 rate, with no speed-up assumed. The wall-clock then packs ``cores // threads`` jobs side by side.
@@ -147,8 +151,11 @@ class CostModel:
     ``cpu`` (family, model) is the CPU to project for, by default this one: jobs of a kind that ran
     on it are preferred to those that ran elsewhere (a CPU generation can halve a job's time)."""
 
-    def __init__(self, config: dict, scale: str, root: Path, cpu: tuple[str, str] | None = None):
+    def __init__(self, config: dict, scale: str, root: Path, cpu: tuple[str, str] | None = None,
+                 time_here: bool = False):
         self.config, self.scale, self.root = config, scale, root
+        self.time_here = time_here  # time each kind's update on this machine (ipl.update_timing) first
+        self.timed_here: dict[tuple, float | None] = {}  # (kind, threads) -> seconds per job step
         self.cpu = this_cpu() if cpu is None else cpu
         bench = root / "results" / "bench" / "bench.json"
         self.bench = json.loads(bench.read_text()) if bench.is_file() else None
@@ -212,11 +219,40 @@ class CostModel:
             return None
         return row["naive_ms_per_seed_step"] if members == 1 else row["ensemble_ms_per_seed_step"]
 
+    def _eval_seconds(self, job: Job) -> float | None:
+        """The job's evaluations from bench.json's env-steps/s of the task, at the fraction of full
+        episode length that finished runs of the task and method measured (full length without)."""
+        evaluation = ((self.bench or {}).get("evaluation") or {}).get(job.runs[0].task)
+        if evaluation is None:
+            return None
+        fraction = self.eval_fraction.get((job.runs[0].task, job.runs[0].method), 1.0)
+        return len(job.runs) * self._full_eval_steps(job) * fraction / evaluation["evaluator_env_steps_per_s"]
+
+    def _estimate_timed_here(self, job: Job) -> JobEstimate | None:
+        from ipl.update_timing import time_job_update
+
+        key = (_kind(job), self.threads)
+        if key not in self.timed_here:
+            self.timed_here[key] = time_job_update(job, self.threads)
+        step_seconds = self.timed_here[key]
+        if step_seconds is None:
+            return None
+        eval_seconds = self._eval_seconds(job)
+        wall = step_seconds * self._schedule(job)["steps"] + (eval_seconds or 0.0)
+        source = (f"its update timed here on {self.threads} thread{'s' if self.threads > 1 else ''}"
+                  + (", evaluation from bench.json" if eval_seconds is not None else ", without its evaluation"))
+        # A job holds its threads' cores for its whole wall-clock: that is its CPU time here.
+        return JobEstimate(job.name, len(job.runs), wall * self.threads, source, wall if self.threads > 1 else None)
+
     def estimate(self, job: Job, use_measured: bool = True) -> JobEstimate:
         """The job's CPU seconds; ``use_measured=False`` projects from bench.json alone (what the
         README's cost table said before any job of the kind had run)."""
         runs = len(job.runs)
         steps = self._schedule(job)["steps"]
+        if use_measured and self.time_here:
+            timed = self._estimate_timed_here(job)
+            if timed is not None:
+                return timed
         threads = self.threads if use_measured else 1
         key = (_kind(job), threads)
         if use_measured and key in self.measured:
@@ -230,14 +266,12 @@ class CostModel:
             return JobEstimate(job.name, runs, cpu_rate * runs * steps, f"{source}, on one thread")
         first = job.runs[0]
         update_ms = self._update_ms(first.method, first.arch, runs)
-        evaluation = ((self.bench or {}).get("evaluation") or {}).get(first.task)
-        if update_ms is None or evaluation is None:
+        eval_seconds = self._eval_seconds(job)
+        if update_ms is None or eval_seconds is None:
             return JobEstimate(job.name, runs, None, "no measured rate")
         fraction = self.eval_fraction.get((first.task, first.method), 1.0)
-        eval_seconds = runs * self._full_eval_steps(job) * fraction / evaluation["evaluator_env_steps_per_s"]
         source = "bench.json" + (f", evaluation at {100 * fraction:.0f}% of full length (measured)" if fraction < 1 else "")
         return JobEstimate(job.name, runs, runs * steps * update_ms / 1000 + eval_seconds, source)
-
 
 def measured_against_projection(config: dict, scale: str, root: Path, experiment: str) -> list[dict]:
     """Per task, method and network of an experiment: its finished jobs' measured CPU seconds (their
@@ -281,15 +315,23 @@ def wall_clock_seconds(job_seconds: list[float], cores: int, threads: int = 1) -
     return max(workers)
 
 
-def project(config: dict, jobs: list[Job], root: Path) -> dict:
+def project(config: dict, jobs: list[Job], root: Path, time_here: bool = False) -> dict:
     scale = jobs[0].runs[0].scale if jobs else config["scale"]
-    model = CostModel(config, scale, root)
+    model = CostModel(config, scale, root, time_here=time_here)
     estimates = [model.estimate(j) for j in jobs]
     known = [e.cpu_seconds for e in estimates if e.cpu_seconds is not None]
     walls = [e.cpu_seconds if e.wall_seconds is None else e.wall_seconds for e in estimates if e.cpu_seconds is not None]
+    timed = {_kind_label(kind): seconds for (kind, _), seconds in model.timed_here.items() if seconds is not None}
     return {"scale": scale, "jobs": len(jobs), "runs": sum(e.runs for e in estimates), "estimates": estimates,
             "cpu_seconds": sum(known), "unknown_jobs": sum(e.cpu_seconds is None for e in estimates),
-            "known_seconds": walls, "threads": model.threads}
+            "known_seconds": walls, "threads": model.threads, "timed_here": timed}
+
+
+def _kind_label(kind: tuple) -> str:
+    """e.g. "drawer-open-v3 mr_iql 3x256 fp32, 1 run per job" for a ``_kind`` key."""
+    _, task, method, arch, variant, data_source, precision, runs = kind
+    extra = "".join(f", {v}" for v, default in ((variant, "paper"), (data_source, "regenerated")) if v != default)
+    return f"{task} {method} {arch} {precision}{extra}, {runs} run{'s' if runs > 1 else ''} per job"
 
 
 def pending_jobs(config: dict, experiments: list[str], root: Path) -> list[Job]:
@@ -302,7 +344,8 @@ def pending_jobs(config: dict, experiments: list[str], root: Path) -> list[Job]:
 
 
 def hours(seconds: float) -> str:
-    return f"{int(seconds // 3600)} h {int(round(seconds % 3600 / 60)):02d} min"
+    whole, minutes = divmod(int(round(seconds / 60)), 60)  # rounded once: 59.9 min is "1 h 00 min"
+    return f"{whole} h {minutes:02d} min"
 
 
 def describe(projection: dict, cores: list[int], label: str) -> str:
@@ -316,6 +359,8 @@ def describe(projection: dict, cores: list[int], label: str) -> str:
     for n in cores:
         wall = wall_clock_seconds(projection["known_seconds"], n, threads)
         lines.append(f"  wall-clock with --cores {n}{per_job}: {hours(wall)}")
+    for kind, seconds in sorted(projection.get("timed_here", {}).items()):
+        lines.append(f"  timed here: {kind}: {1000 * seconds:.1f} ms per update step")
     if projection["unknown_jobs"]:
         lines.append(f"  {projection['unknown_jobs']} jobs have no measured rate and are not counted "
                      "(run bench/run.py, or finish one job of that kind)")
@@ -339,13 +384,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--configfile", default="config/config.yaml")
     parser.add_argument("--cores", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--root", type=Path, default=Path("."))
+    parser.add_argument("--time-here", action="store_true",
+                        help="time each kind of job's update on this machine first (a few seconds each, "
+                             "no dataset needed): a projection for this CPU, not the CPUs the finished jobs ran on")
     args = parser.parse_args(argv)
     try:
         config = deep_merge(yaml.safe_load((args.root / args.configfile).read_text()), _parse_settings(args.config))
         if config["scale"] not in config["scales"]:
             raise ConfigError(f"config key 'scale': '{config['scale']}' is not defined (allowed: {', '.join(config['scales'])})")
         experiments = list(dict.fromkeys(e for t in args.targets for e in target_experiments(config, t)))
-        projection = project(config, pending_jobs(config, experiments, args.root), args.root)
+        projection = project(config, pending_jobs(config, experiments, args.root), args.root, time_here=args.time_here)
     except ConfigError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from ipl.cost import CostModel, main, measured_against_projection, pending_jobs, project, target_experiments, wall_clock_seconds
+from ipl.cost import (CostModel, describe, hours, main, measured_against_projection, pending_jobs, project,
+                      target_experiments, wall_clock_seconds)
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -187,3 +188,37 @@ def test_cost_command_prints_cpu_hours_and_wall_clock(capsys):
 def test_cost_command_names_a_bad_target(capsys):
     assert main(["results/nothing.csv", "--root", str(ROOT)]) == 2
     assert "nothing" in capsys.readouterr().err
+
+
+def test_hours_round_once():
+    assert hours(3599.9) == "1 h 00 min"  # not "0 h 60 min"
+    assert hours(2 * 3600 + 29 * 60 + 40) == "2 h 30 min"
+
+
+def test_time_here_projects_from_the_update_timed_on_this_machine(tmp_path, monkeypatch):
+    """--time-here: the job's update timed here (stubbed: 2 ms per step on its 2 threads) times its
+    steps, plus bench.json's evaluation; ahead of the finished job of the same kind measured elsewhere."""
+    config, first, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0, "threads": 2}, 1200.0)
+    timed_jobs = []
+    monkeypatch.setattr("ipl.update_timing.time_job_update",
+                        lambda job, threads: (timed_jobs.append((job.name, threads)), 0.002)[1])
+    model = CostModel(dict(config, threads=2), "quick", tmp_path, time_here=True)
+    estimate = model.estimate(second)
+    # quick: 15,000 steps; 6 runs x 11 evaluations x 10 episodes x 500 steps at bench.json's 1,000
+    # env-steps/s (full length: the finished job recorded no evaluation env steps).
+    wall = 0.002 * 15_000 + 6 * 11 * 10 * 500 / 1000.0
+    assert (estimate.wall_seconds, estimate.cpu_seconds) == (pytest.approx(wall), pytest.approx(2 * wall))
+    assert estimate.source.startswith("its update timed here on 2 threads")
+    model.estimate(second)
+    assert timed_jobs == [(second.name, 2)]  # once per kind of job
+    projection = project(dict(config, threads=2), [second], tmp_path, time_here=True)
+    assert projection["timed_here"] == {"drawer-open-v3 ipl_awac 2x64 fp32, 6 runs per job": 0.002}
+    assert "timed here: drawer-open-v3 ipl_awac 2x64 fp32, 6 runs per job: 2.0 ms per update step" in describe(
+        projection, [2], "t")
+
+
+def test_time_here_falls_back_when_the_job_cannot_be_timed_here(tmp_path, monkeypatch):
+    config, first, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0}, 900.0)
+    monkeypatch.setattr("ipl.update_timing.time_job_update", lambda job, threads: None)
+    estimate = CostModel(config, "quick", tmp_path, time_here=True).estimate(second)
+    assert estimate.cpu_seconds == pytest.approx(900.0) and estimate.source.startswith("measured")

@@ -1,0 +1,136 @@
+"""Time a training job's update on this machine, without its dataset.
+
+An update's cost depends on the shapes it multiplies (network, batch of preference windows, the
+unlabelled batch D_o where the suite has one, how many runs train together), not on the numbers in
+them. So a job is timed on random batches of exactly its shapes, with its own agent, precision and
+torch threads: a few seconds per kind of job, and no dataset needs to exist yet. ``python -m ipl
+cost --time-here`` uses it to project a target for this machine's CPU rather than for the CPUs the
+published jobs ran on.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from ipl.config import build_run_config, deep_merge
+from ipl.plan import Job, suite_of
+
+METAWORLD_DIMS = (39, 4)  # MetaWorld v3's observation and action sizes, every task
+
+
+def observation_action_dims(config: dict) -> tuple[int, int] | None:
+    """(obs_dim, act_dim) of a run's environment; None when they are only in a file that is not here."""
+    if config["suite"] == "metaworld":
+        return METAWORLD_DIMS
+    if config["suite"] == "d4rl" and config.get("env"):
+        from ipl.data.d4rl import ENV_DIMS
+        from ipl.envs.locomotion import ENV_IDS
+
+        return ENV_DIMS.get(ENV_IDS.get(config["env"], ""))
+    labels = Path(config.get("preferences", ""))
+    if labels.is_file():  # RoboMimic: the observation keys' sizes are read from the label file
+        with np.load(labels) as npz:
+            return int(npz["obs_1"].shape[-1]), int(npz["action_1"].shape[-1])
+    return None
+
+
+def job_configs(job: Job) -> list[dict]:
+    """The run configs ``python -m ipl train`` builds for this job (``Job.command``)."""
+    first = job.runs[0]
+    return [build_run_config(first.hparams, first.method, task=first.task, dataset=job.dataset, seed=run.seed,
+                             variant=first.variant,
+                             overrides=deep_merge(job.overrides, {"data": {"query_size": run.query_size}}))
+            for run in job.runs]
+
+
+def _random_segments(config: dict, obs_dim: int, act_dim: int, rng: np.random.Generator):
+    from ipl.data.windows import PreferenceSegments
+
+    pairs, length = config["data"]["batch_pairs"], config["data"]["segment_length"]
+
+    def obs():
+        return rng.standard_normal((pairs, length, obs_dim), dtype=np.float32)
+
+    def actions():  # inside (−1, 1), where the tanh-Gaussian policy has a log-probability
+        return rng.uniform(-0.99, 0.99, (pairs, length, act_dim)).astype(np.float32)
+
+    rewards = np.zeros((pairs, length), np.float32)
+    labels = rng.integers(0, 2, pairs).astype(np.float32)
+    return PreferenceSegments(obs(), actions(), rewards, obs(), actions(), rewards.copy(), labels)
+
+
+def _random_transitions(obs_dim: int, act_dim: int, rng: np.random.Generator, n: int = 4096):
+    from ipl.data.offline import Transitions
+
+    return Transitions(
+        observations=rng.standard_normal((n, obs_dim), dtype=np.float32),
+        actions=rng.uniform(-0.99, 0.99, (n, act_dim)).astype(np.float32),
+        rewards=rng.standard_normal(n, dtype=np.float32),
+        next_observations=rng.standard_normal((n, obs_dim), dtype=np.float32),
+        terminals=np.zeros(n, bool), episode_starts=np.array([0]))
+
+
+def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10) -> float | None:
+    """Wall-clock seconds of one update step of the whole job (all its runs together) on ``threads``
+    torch threads, the median of ``updates`` timed steps (per phase of training, weighted by its
+    length, where the method has phases); None when the environment's sizes are not known here."""
+    from ipl.algos import make_agent
+    from ipl.data.offline import TransitionSampler
+    from ipl.data.windows import PreferenceWindowSampler
+    from ipl.networks import compute_precision
+
+    configs = job_configs(job)
+    reference = configs[0]
+    dims = observation_action_dims(reference)
+    if dims is None:
+        return None
+    rng = np.random.default_rng(0)
+    seeds = [c["seed"] for c in configs]
+    agent = make_agent(reference, *dims, seeds)
+    if hasattr(agent, "lam"):
+        agent.lam.copy_(torch.tensor([float(c["algo"]["lam"]) for c in configs]))
+    segments = [_random_segments(reference, *dims, rng) for _ in configs]
+    sampler = PreferenceWindowSampler(segments, reference["data"]["window"], reference["data"]["batch_pairs"], seeds)
+    offline = None
+    if suite_of(job.runs[0].hparams) != "metaworld" and reference["data"].get("offline_batch", 0) > 0:
+        offline = TransitionSampler(_random_transitions(*dims, rng), reference["data"]["offline_batch"], seeds)
+    precision = reference["network"].get("precision", "fp32")
+    phases = training_phases(reference)
+    before = torch.get_num_threads()
+    torch.set_num_threads(threads)
+    try:
+        per_phase = []
+        for first_step, _ in phases:
+            seconds = []
+            for i in range(warmup + updates):
+                batch = sampler.sample()
+                if offline is not None:
+                    batch.offline = offline.sample()
+                started = time.perf_counter()
+                with compute_precision(precision):
+                    agent.update(batch, first_step + i)
+                if i >= warmup:
+                    seconds.append(time.perf_counter() - started)
+            per_phase.append(float(np.median(seconds)))
+    finally:
+        torch.set_num_threads(before)
+    return phase_weighted(per_phase, phases)
+
+
+def training_phases(config: dict) -> list[tuple[int, int]]:
+    """(first step, number of steps) of each stretch of training whose update costs alike: MR trains
+    its reward model only in its first ``reward_steps`` steps; every other method has one stretch."""
+    total = config["schedule"]["steps"]
+    reward_steps = config["algo"].get("reward_steps")
+    if reward_steps is not None and 0 < reward_steps < total:
+        return [(0, reward_steps), (reward_steps, total - reward_steps)]
+    return [(0, total)]
+
+
+def phase_weighted(step_seconds: list[float], phases: list[tuple[int, int]]) -> float:
+    """Mean seconds per step over training, from each phase's seconds per step."""
+    return sum(t * length for t, (_, length) in zip(step_seconds, phases)) / sum(length for _, length in phases)
