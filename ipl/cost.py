@@ -359,6 +359,8 @@ def describe(projection: dict, cores: list[int], label: str) -> str:
     for n in cores:
         wall = wall_clock_seconds(projection["known_seconds"], n, threads)
         lines.append(f"  wall-clock with --cores {n}{per_job}: {hours(wall)}")
+    if projection["known_seconds"]:  # what a scheduler's time limit (or a working sitting) must fit
+        lines.append(f"  longest job: {hours(max(projection['known_seconds']))} wall-clock{per_job}")
     for kind, seconds in sorted(projection.get("timed_here", {}).items()):
         lines.append(f"  timed here: {kind}: {1000 * seconds:.1f} ms per update step")
     if projection["unknown_jobs"]:

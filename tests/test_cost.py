@@ -213,8 +213,9 @@ def test_time_here_projects_from_the_update_timed_on_this_machine(tmp_path, monk
     assert timed_jobs == [(second.name, 2)]  # once per kind of job
     projection = project(dict(config, threads=2), [second], tmp_path, time_here=True)
     assert projection["timed_here"] == {"drawer-open-v3 ipl_awac 2x64 fp32, 6 runs per job": 0.002}
-    assert "timed here: drawer-open-v3 ipl_awac 2x64 fp32, 6 runs per job: 2.0 ms per update step" in describe(
-        projection, [2], "t")
+    described = describe(projection, [2], "t")
+    assert "timed here: drawer-open-v3 ipl_awac 2x64 fp32, 6 runs per job: 2.0 ms per update step" in described
+    assert f"longest job: {hours(wall)} wall-clock (2 threads per job)" in described
 
 
 def test_time_here_falls_back_when_the_job_cannot_be_timed_here(tmp_path, monkeypatch):
