@@ -273,6 +273,7 @@ class CostModel:
         source = "bench.json" + (f", evaluation at {100 * fraction:.0f}% of full length (measured)" if fraction < 1 else "")
         return JobEstimate(job.name, runs, runs * steps * update_ms / 1000 + eval_seconds, source)
 
+
 def measured_against_projection(config: dict, scale: str, root: Path, experiment: str) -> list[dict]:
     """Per task, method and network of an experiment: its finished jobs' measured CPU seconds (their
     Snakemake benchmark files) against what bench.json projected for the same jobs."""
