@@ -818,7 +818,12 @@ def test_published_verdict_counts_and_states(published_quick):
     for page in ("tables/table6.md", "tables/table2.md"):
         assert "How a cell's verdict is decided" in (out / page).read_text() and "Welch" in (out / page).read_text()
     table2 = (out / "tables/table2.md").read_text()
-    if not (repo / "results/quick/table2.csv").is_file():
+    if (repo / "results/paper/table2.csv").is_file():
+        # Part of Table 2 at the paper's protocol: the page says so, and how much of it there is.
+        assert '!!! success "Scale: paper"' in table2
+        runs = len(pd.read_csv(repo / "results/paper/curves/table2.csv").groupby(["task", "method", "query_size", "seed"]))
+        assert f"**Runs**: {runs} finished of 200 planned" in table2
+    elif not (repo / "results/quick/table2.csv").is_file():
         assert "follows the paper's protocol" not in table2 and "!!! success" not in table2
 
 
