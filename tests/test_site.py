@@ -850,6 +850,10 @@ def test_published_figure_page_shows_its_findings_and_the_last_quarter(published
         assert "<th>Last quarter</th>" in table
     # A page without findings has no empty section.
     assert "What we found" not in (out / "figures/fig3.md").read_text()
+    # An ablation table not made yet is named with the command that makes it at the page's scale.
+    for name in ("fig6_lambda", "fig6_reward_steps"):
+        if not (repo / f"results/paper/{name}.csv").is_file():
+            assert f"`snakemake --cores 2 results/{name}.csv --config scale=paper`" in page
 
 
 def test_published_cost_by_cpu_counts_jobs_of_scales_no_page_shows(published_quick):
