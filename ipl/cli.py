@@ -35,22 +35,15 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _run_configs(args) -> list[dict]:
-    from ipl.config import build_run_config, parse_overrides
+    from ipl.config import ConfigError, build_run_configs, parse_overrides
 
-    from ipl.config import ConfigError, deep_merge
-
-    overrides = parse_overrides(args.overrides)
     query_sizes = args.query_size or [None]
     if len(query_sizes) == 1:
         query_sizes = query_sizes * len(args.seed)
     if len(query_sizes) != len(args.seed):
         raise ConfigError(f"--query-size needs one value or one per seed ({len(args.seed)}), got {len(query_sizes)}")
-    configs = []
-    for seed, query_size in zip(args.seed, query_sizes):
-        run_overrides = overrides if query_size is None else deep_merge(overrides, {"data": {"query_size": query_size}})
-        configs.append(build_run_config(args.hparams, args.method, task=args.task, dataset=args.dataset,
-                                        seed=seed, variant=args.variant, overrides=run_overrides))
-    return configs
+    return build_run_configs(args.hparams, args.method, task=args.task, dataset=args.dataset, seeds=args.seed,
+                             query_sizes=query_sizes, variant=args.variant, overrides=parse_overrides(args.overrides))
 
 
 def main(argv: list[str] | None = None) -> int:

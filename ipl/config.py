@@ -107,6 +107,18 @@ def build_run_config(
     return config
 
 
+
+def build_run_configs(hparams: str | Path | dict, method: str, *, task: str, dataset: str | Path, seeds: list[int],
+                      query_sizes: list[int | None], variant: str = "paper", overrides: dict | None = None) -> list[dict]:
+    """The configs of the runs one job trains together: one per seed, each with its query size
+    (None: the hyperparameter file's)."""
+    configs = []
+    for seed, query_size in zip(seeds, query_sizes, strict=True):
+        run_overrides = overrides if query_size is None else deep_merge(overrides or {}, {"data": {"query_size": query_size}})
+        configs.append(build_run_config(hparams, method, task=task, dataset=dataset, seed=seed, variant=variant,
+                                        overrides=run_overrides))
+    return configs
+
 def _schema() -> dict:
     with open(SCHEMA_PATH) as f:
         return json.load(f)

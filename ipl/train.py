@@ -33,7 +33,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from ipl.algos import make_agent
+from ipl.algos import make_group_agent
 from ipl.config import save_config, validate_run_config
 from ipl.data.offline import TransitionSampler, Transitions
 from ipl.data.windows import PreferenceSegments, PreferenceWindowSampler, segments_from_pool
@@ -314,9 +314,7 @@ def train_runs(configs: list[dict], out_dirs: list[str | Path], *, progress: boo
     obs_dim, act_dim = data.dims
     seeds = [c["seed"] for c in configs]
 
-    agent = make_agent(reference, obs_dim, act_dim, seeds)
-    if hasattr(agent, "lam"):
-        agent.lam.copy_(torch.tensor([float(c["algo"]["lam"]) for c in configs]))
+    agent = make_group_agent(configs, obs_dim, act_dim)
     sampler = PreferenceWindowSampler(data.segment_sets, reference["data"]["window"], reference["data"]["batch_pairs"], seeds)
     # D_o: an i.i.d. batch of unlabelled transitions per step beside the preference windows.
     offline_sampler = None

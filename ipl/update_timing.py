@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ipl.config import build_run_config, deep_merge
+from ipl.config import build_run_configs
 from ipl.plan import Job, suite_of
 
 METAWORLD_DIMS = (39, 4)  # MetaWorld v3's observation and action sizes, every task
@@ -41,10 +41,9 @@ def observation_action_dims(config: dict) -> tuple[int, int] | None:
 def job_configs(job: Job) -> list[dict]:
     """The run configs ``python -m ipl train`` builds for this job (``Job.command``)."""
     first = job.runs[0]
-    return [build_run_config(first.hparams, first.method, task=first.task, dataset=job.dataset, seed=run.seed,
-                             variant=first.variant,
-                             overrides=deep_merge(job.overrides, {"data": {"query_size": run.query_size}}))
-            for run in job.runs]
+    return build_run_configs(first.hparams, first.method, task=first.task, dataset=job.dataset,
+                             seeds=[r.seed for r in job.runs], query_sizes=[r.query_size for r in job.runs],
+                             variant=first.variant, overrides=job.overrides)
 
 
 def _random_segments(config: dict, obs_dim: int, act_dim: int, rng: np.random.Generator):
@@ -78,7 +77,7 @@ def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10)
     """Wall-clock seconds of one update step of the whole job (all its runs together) on ``threads``
     torch threads, the median of ``updates`` timed steps (per phase of training, weighted by its
     length, where the method has phases); None when the environment's sizes are not known here."""
-    from ipl.algos import make_agent
+    from ipl.algos import make_group_agent
     from ipl.data.offline import TransitionSampler
     from ipl.data.windows import PreferenceWindowSampler
     from ipl.networks import compute_precision
@@ -90,9 +89,7 @@ def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10)
         return None
     rng = np.random.default_rng(0)
     seeds = [c["seed"] for c in configs]
-    agent = make_agent(reference, *dims, seeds)
-    if hasattr(agent, "lam"):
-        agent.lam.copy_(torch.tensor([float(c["algo"]["lam"]) for c in configs]))
+    agent = make_group_agent(configs, *dims)
     segments = [_random_segments(reference, *dims, rng) for _ in configs]
     sampler = PreferenceWindowSampler(segments, reference["data"]["window"], reference["data"]["batch_pairs"], seeds)
     offline = None
