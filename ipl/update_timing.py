@@ -74,8 +74,8 @@ def _random_transitions(obs_dim: int, act_dim: int, rng: np.random.Generator, n:
 
 
 def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10) -> float | None:
-    """Wall-clock seconds of one update step of the whole job (all its runs together) on ``threads``
-    torch threads, the median of ``updates`` timed steps (per phase of training, weighted by its
+    """Wall-clock seconds of one training step of the whole job (all its runs together: drawing the
+    batch and updating) on ``threads`` torch threads, the median of ``updates`` timed steps (per phase of training, weighted by its
     length, where the method has phases); None when the environment's sizes are not known here."""
     from ipl.algos import make_group_agent
     from ipl.data.offline import TransitionSampler
@@ -104,10 +104,10 @@ def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10)
         for first_step, _ in phases:
             seconds = []
             for i in range(warmup + updates):
+                started = time.perf_counter()  # from the batch draw on, as the training loop times a step
                 batch = sampler.sample()
                 if offline is not None:
                     batch.offline = offline.sample()
-                started = time.perf_counter()
                 with compute_precision(precision):
                     agent.update(batch, first_step + i)
                 if i >= warmup:
