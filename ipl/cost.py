@@ -17,8 +17,11 @@ curve.csv and meta.json). Each job is projected from, in order of preference:
   3. nothing: the job is counted as unknown and said so.
 With ``--time-here`` each kind of job's update is first timed on this machine, on random batches of
 the job's shapes and its threads (``ipl.update_timing``; a few seconds per kind, no dataset needed),
-and its evaluations added from bench.json: the projection for this CPU. A job whose environment's
-sizes are only in files that are not here falls back to the order above.
+and its evaluations added from bench.json: the projection for this CPU. Where the largest ``--cores``
+packs several jobs side by side, the update is timed with as many copies of it stepping at once in
+other processes (one-thread jobs on two cores run at the solo rate each on some machines, at half of
+it on others). A job whose environment's sizes are only in files that are not here falls back to the
+order above.
 Jobs that train on several threads (``--config threads=N``) are projected from a finished job of the
 kind that ran on as many threads (its wall-clock and CPU time); before one has, from the one-thread
 rate, with no speed-up assumed. The wall-clock then packs ``cores // threads`` jobs side by side.
@@ -152,9 +155,10 @@ class CostModel:
     on it are preferred to those that ran elsewhere (a CPU generation can halve a job's time)."""
 
     def __init__(self, config: dict, scale: str, root: Path, cpu: tuple[str, str] | None = None,
-                 time_here: bool = False):
+                 time_here: bool = False, side_by_side: int = 1):
         self.config, self.scale, self.root = config, scale, root
         self.time_here = time_here  # time each kind's update on this machine (ipl.update_timing) first
+        self.side_by_side = side_by_side  # jobs stepping at once while one is timed here
         self.timed_here: dict[tuple, float | None] = {}  # (kind, threads) -> seconds per job step
         self.cpu = this_cpu() if cpu is None else cpu
         bench = root / "results" / "bench" / "bench.json"
@@ -233,13 +237,14 @@ class CostModel:
 
         key = (_kind(job), self.threads)
         if key not in self.timed_here:
-            self.timed_here[key] = time_job_update(job, self.threads)
+            self.timed_here[key] = time_job_update(job, self.threads, side_by_side=self.side_by_side)
         step_seconds = self.timed_here[key]
         if step_seconds is None:
             return None
         eval_seconds = self._eval_seconds(job)
         wall = step_seconds * self._schedule(job)["steps"] + (eval_seconds or 0.0)
         source = (f"its update timed here on {self.threads} thread{'s' if self.threads > 1 else ''}"
+                  + (f", {self.side_by_side} jobs side by side" if self.side_by_side > 1 else "")
                   + (", evaluation from bench.json" if eval_seconds is not None else ", without its evaluation"))
         # A job holds its threads' cores for its whole wall-clock: that is its CPU time here.
         return JobEstimate(job.name, len(job.runs), wall * self.threads, source, wall if self.threads > 1 else None)
@@ -316,16 +321,20 @@ def wall_clock_seconds(job_seconds: list[float], cores: int, threads: int = 1) -
     return max(workers)
 
 
-def project(config: dict, jobs: list[Job], root: Path, time_here: bool = False) -> dict:
+def project(config: dict, jobs: list[Job], root: Path, time_here: bool = False, cores: int = 1) -> dict:
+    """The jobs' projected cost; with ``time_here``, each kind's update is timed with as many jobs
+    side by side as ``cores`` packs (at most the number of jobs)."""
     scale = jobs[0].runs[0].scale if jobs else config["scale"]
-    model = CostModel(config, scale, root, time_here=time_here)
+    threads = int(config.get("threads", 1))
+    side_by_side = max(1, min(cores // max(1, threads), len(jobs)))
+    model = CostModel(config, scale, root, time_here=time_here, side_by_side=side_by_side)
     estimates = [model.estimate(j) for j in jobs]
     known = [e.cpu_seconds for e in estimates if e.cpu_seconds is not None]
     walls = [e.cpu_seconds if e.wall_seconds is None else e.wall_seconds for e in estimates if e.cpu_seconds is not None]
     timed = {_kind_label(kind): seconds for (kind, _), seconds in model.timed_here.items() if seconds is not None}
     return {"scale": scale, "jobs": len(jobs), "runs": sum(e.runs for e in estimates), "estimates": estimates,
             "cpu_seconds": sum(known), "unknown_jobs": sum(e.cpu_seconds is None for e in estimates),
-            "known_seconds": walls, "threads": model.threads, "timed_here": timed}
+            "known_seconds": walls, "threads": model.threads, "timed_here": timed, "side_by_side": side_by_side}
 
 
 def _kind_label(kind: tuple) -> str:
@@ -362,8 +371,10 @@ def describe(projection: dict, cores: list[int], label: str) -> str:
         lines.append(f"  wall-clock with --cores {n}{per_job}: {hours(wall)}")
     if projection["known_seconds"]:  # what a scheduler's time limit (or a working sitting) must fit
         lines.append(f"  longest job: {hours(max(projection['known_seconds']))} wall-clock{per_job}")
+    beside = projection.get("side_by_side", 1)
     for kind, seconds in sorted(projection.get("timed_here", {}).items()):
-        lines.append(f"  timed here: {kind}: {1000 * seconds:.1f} ms per update step")
+        lines.append(f"  timed here: {kind}: {1000 * seconds:.1f} ms per update step"
+                     + (f" (each of {beside} jobs side by side)" if beside > 1 else ""))
     if projection["unknown_jobs"]:
         lines.append(f"  {projection['unknown_jobs']} jobs have no measured rate and are not counted "
                      "(run bench/run.py, or finish one job of that kind)")
@@ -396,7 +407,8 @@ def main(argv: list[str] | None = None) -> int:
         if config["scale"] not in config["scales"]:
             raise ConfigError(f"config key 'scale': '{config['scale']}' is not defined (allowed: {', '.join(config['scales'])})")
         experiments = list(dict.fromkeys(e for t in args.targets for e in target_experiments(config, t)))
-        projection = project(config, pending_jobs(config, experiments, args.root), args.root, time_here=args.time_here)
+        projection = project(config, pending_jobs(config, experiments, args.root), args.root,
+                             time_here=args.time_here, cores=max(args.cores))
     except ConfigError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

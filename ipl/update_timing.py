@@ -10,6 +10,8 @@ published jobs ran on.
 
 from __future__ import annotations
 
+import multiprocessing
+import threading
 import time
 from pathlib import Path
 
@@ -73,49 +75,100 @@ def _random_transitions(obs_dim: int, act_dim: int, rng: np.random.Generator, n:
         terminals=np.zeros(n, bool), episode_starts=np.array([0]))
 
 
-def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10) -> float | None:
-    """Wall-clock seconds of one training step of the whole job (all its runs together: drawing the
-    batch and updating) on ``threads`` torch threads, the median of ``updates`` timed steps (per phase of training, weighted by its
-    length, where the method has phases); None when the environment's sizes are not known here."""
-    from ipl.algos import make_group_agent
-    from ipl.data.offline import TransitionSampler
-    from ipl.data.windows import PreferenceWindowSampler
-    from ipl.networks import compute_precision
+class _JobStepper:
+    """One training step of the whole job (drawing its batch and updating), on random data of its shapes."""
 
-    configs = job_configs(job)
-    reference = configs[0]
-    dims = observation_action_dims(reference)
-    if dims is None:
+    def __init__(self, job: Job):
+        from ipl.algos import make_group_agent
+        from ipl.data.offline import TransitionSampler
+        from ipl.data.windows import PreferenceWindowSampler
+
+        configs = job_configs(job)
+        reference = configs[0]
+        self.dims = observation_action_dims(reference)
+        self.phases = training_phases(reference)
+        self.precision = reference["network"].get("precision", "fp32")
+        if self.dims is None:
+            return
+        rng = np.random.default_rng(0)
+        seeds = [c["seed"] for c in configs]
+        self.agent = make_group_agent(configs, *self.dims)
+        segments = [_random_segments(reference, *self.dims, rng) for _ in configs]
+        self.sampler = PreferenceWindowSampler(segments, reference["data"]["window"], reference["data"]["batch_pairs"], seeds)
+        self.offline = None
+        if suite_of(job.runs[0].hparams) != "metaworld" and reference["data"].get("offline_batch", 0) > 0:
+            self.offline = TransitionSampler(_random_transitions(*self.dims, rng), reference["data"]["offline_batch"], seeds)
+
+    def step(self, step_index: int) -> None:
+        from ipl.networks import compute_precision
+
+        batch = self.sampler.sample()
+        if self.offline is not None:
+            batch.offline = self.offline.sample()
+        with compute_precision(self.precision):
+            self.agent.update(batch, step_index)
+
+
+def _keep_stepping(job: Job, threads: int, warmup: int, started, stop) -> None:
+    """A job running beside the timed one (in its own process), so that the timing sees the
+    machine's cores shared as they will be when ``--cores`` packs several jobs side by side."""
+    torch.set_num_threads(threads)
+    stepper = _JobStepper(job)
+    for i in range(warmup):
+        stepper.step(i)
+    started.wait(timeout=_START_TIMEOUT)
+    i = warmup
+    while not stop.is_set():
+        stepper.step(i)
+        i += 1
+
+
+_START_TIMEOUT = 300  # seconds for the jobs beside the timed one to start (import torch, build the agent)
+
+
+def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10, side_by_side: int = 1) -> float | None:
+    """Wall-clock seconds of one training step of the whole job (all its runs together: drawing the
+    batch and updating) on ``threads`` torch threads, the median of ``updates`` timed steps (per phase
+    of training, weighted by its length, where the method has phases); None when the environment's
+    sizes are not known here. With ``side_by_side`` > 1, as many copies of the job step at once in
+    other processes while it is timed: two one-thread jobs on two cores can run at the solo rate each
+    or at half of it, depending on the machine (shared physical cores, memory bandwidth)."""
+    stepper = _JobStepper(job)
+    if stepper.dims is None:
         return None
-    rng = np.random.default_rng(0)
-    seeds = [c["seed"] for c in configs]
-    agent = make_group_agent(configs, *dims)
-    segments = [_random_segments(reference, *dims, rng) for _ in configs]
-    sampler = PreferenceWindowSampler(segments, reference["data"]["window"], reference["data"]["batch_pairs"], seeds)
-    offline = None
-    if suite_of(job.runs[0].hparams) != "metaworld" and reference["data"].get("offline_batch", 0) > 0:
-        offline = TransitionSampler(_random_transitions(*dims, rng), reference["data"]["offline_batch"], seeds)
-    precision = reference["network"].get("precision", "fp32")
-    phases = training_phases(reference)
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
+    context = multiprocessing.get_context("spawn")  # a fresh interpreter: no torch thread pool inherited
+    started, stop = context.Barrier(side_by_side), context.Event()
+    beside = [context.Process(target=_keep_stepping, args=(job, threads, warmup, started, stop), daemon=True)
+              for _ in range(side_by_side - 1)]
+    for process in beside:
+        process.start()
     try:
         per_phase = []
-        for first_step, _ in phases:
+        for phase_index, (first_step, _) in enumerate(stepper.phases):
+            for i in range(warmup):
+                stepper.step(first_step + i)
+            if phase_index == 0 and beside:
+                try:
+                    started.wait(timeout=_START_TIMEOUT)
+                except threading.BrokenBarrierError:
+                    raise RuntimeError(f"the {len(beside)} job(s) meant to run beside the timed one did not start "
+                                       f"within {_START_TIMEOUT} s") from None
             seconds = []
-            for i in range(warmup + updates):
-                started = time.perf_counter()  # from the batch draw on, as the training loop times a step
-                batch = sampler.sample()
-                if offline is not None:
-                    batch.offline = offline.sample()
-                with compute_precision(precision):
-                    agent.update(batch, first_step + i)
-                if i >= warmup:
-                    seconds.append(time.perf_counter() - started)
+            for i in range(warmup, warmup + updates):
+                start = time.perf_counter()  # from the batch draw on, as the training loop times a step
+                stepper.step(first_step + i)
+                seconds.append(time.perf_counter() - start)
             per_phase.append(float(np.median(seconds)))
     finally:
+        stop.set()
+        for process in beside:
+            process.join(timeout=60)
+            if process.is_alive():
+                process.terminate()
         torch.set_num_threads(before)
-    return phase_weighted(per_phase, phases)
+    return phase_weighted(per_phase, stepper.phases)
 
 
 def training_phases(config: dict) -> list[tuple[int, int]]:

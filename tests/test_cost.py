@@ -201,7 +201,7 @@ def test_time_here_projects_from_the_update_timed_on_this_machine(tmp_path, monk
     config, first, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0, "threads": 2}, 1200.0)
     timed_jobs = []
     monkeypatch.setattr("ipl.update_timing.time_job_update",
-                        lambda job, threads: (timed_jobs.append((job.name, threads)), 0.002)[1])
+                        lambda job, threads, side_by_side=1: (timed_jobs.append((job.name, threads)), 0.002)[1])
     model = CostModel(dict(config, threads=2), "quick", tmp_path, time_here=True)
     estimate = model.estimate(second)
     # quick: 15,000 steps; 6 runs x 11 evaluations x 10 episodes x 500 steps at bench.json's 1,000
@@ -218,8 +218,26 @@ def test_time_here_projects_from_the_update_timed_on_this_machine(tmp_path, monk
     assert f"longest job: {hours(wall)} wall-clock (2 threads per job)" in described
 
 
+def test_time_here_times_as_many_jobs_side_by_side_as_the_cores_pack(tmp_path, monkeypatch):
+    """Two one-thread jobs on --cores 2 share the machine: each is timed with a copy stepping beside
+    it; one job alone, or --cores 1, is timed alone."""
+    config, first, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0}, 900.0)
+    beside = []
+    monkeypatch.setattr("ipl.update_timing.time_job_update",
+                        lambda job, threads, side_by_side=1: (beside.append(side_by_side), 0.004)[1])
+    projection = project(config, [first, second], tmp_path, time_here=True, cores=2)
+    assert beside == [2] and projection["side_by_side"] == 2
+    assert {e.source for e in projection["estimates"]} == {
+        "its update timed here on 1 thread, 2 jobs side by side, evaluation from bench.json"}
+    assert "4.0 ms per update step (each of 2 jobs side by side)" in describe(projection, [2], "t")
+    project(config, [second], tmp_path, time_here=True, cores=2)
+    project(config, [first, second], tmp_path, time_here=True, cores=1)
+    project(dict(config, threads=2), [first, second], tmp_path, time_here=True, cores=2)
+    assert beside == [2, 1, 1, 1]
+
+
 def test_time_here_falls_back_when_the_job_cannot_be_timed_here(tmp_path, monkeypatch):
     config, first, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0}, 900.0)
-    monkeypatch.setattr("ipl.update_timing.time_job_update", lambda job, threads: None)
+    monkeypatch.setattr("ipl.update_timing.time_job_update", lambda job, threads, side_by_side=1: None)
     estimate = CostModel(config, "quick", tmp_path, time_here=True).estimate(second)
     assert estimate.cpu_seconds == pytest.approx(900.0) and estimate.source.startswith("measured")

@@ -71,3 +71,12 @@ def test_d4rl_jobs_are_timed_with_their_unlabelled_batch_and_robomimic_needs_its
     assert offline[0].obs.shape == (len(d4rl.runs), batch_size, 11)  # Hopper's observation size
     robomimic = next(j for j in plan_jobs(config, "smoke") if j.runs[0].task.startswith("lift"))
     assert time_job_update(robomimic, threads=1, updates=1, warmup=0) is None
+
+
+def test_a_job_can_be_timed_with_copies_of_it_stepping_beside_it():
+    """The copies run in their own processes while the job is timed, and are gone afterwards."""
+    import multiprocessing
+
+    job = _job(CONFIG, "drawer-open-v3", "ipl_awac")
+    assert time_job_update(job, threads=1, updates=3, warmup=1, side_by_side=2) > 0
+    assert multiprocessing.active_children() == []
