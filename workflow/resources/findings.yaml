@@ -547,12 +547,13 @@ findings:
       seed of every λ first reaches 50% success between 7,500 and 25,000 steps, and each seed's best
       checkpoint is at 80-100% (the per-seed curves are in results/paper/curves/fig6_lambda.csv); then the
       policies fall back. Over the last quarter of training (steps 152,500 to 200,000) the three values
-      settle at 35.4% (std 18.5 over seeds), 35.3% (6.1) and 38.3% (6.2; 4 of its 5 seeds so far), within
-      3 points of each other. The best checkpoint of the mean curve, the paper's statistic, is at 56-71% and
+      settle at 35.4% (std 18.5 over seeds), 35.3% (6.1) and 37.0% (6.2), within 2 points of each other.
+      The best checkpoint of the mean curve, the paper's statistic, is at 56-70% and
       comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
-      ranges from 26% to 52.5% across λ, a spread the last-quarter means do not have: it belongs to
+      ranges from 26% to 52% across λ, a spread the last-quarter means do not have: it belongs to
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
-      verdict. λ = 0.1 and 4, and MR's reward-steps panel, are not run yet.
+      verdict. λ = 0.1 has 1 of its 5 seeds so far, in the same shape (best 100% at step 37,500, 32.0% over
+      the last quarter, 30% final); λ = 4 and MR's reward-steps panel are not run yet.
     evidence:
       file: results/paper/fig6_lambda.csv
       command: snakemake --cores 2 results/fig6_lambda.csv --config scale=paper finished_only=True
