@@ -28,7 +28,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -52,7 +51,7 @@ from ipl.networks import compute_precision  # noqa: E402
 from ipl.evaluation import MetaWorldEvaluator  # noqa: E402
 from ipl.plan import experiment_runs  # noqa: E402
 from ipl.train import load_preference_data  # noqa: E402
-from ipl.utils import atomic_write_text, package_versions  # noqa: E402
+from ipl.utils import atomic_write_text, machine_info, package_versions  # noqa: E402
 
 TABLE6_TASKS = ["button-press-v3", "drawer-open-v3", "sweep-into-v3", "plate-slide-v3"]
 TABLE2_TASKS = ["assembly-v3", *TABLE6_TASKS]
@@ -452,8 +451,8 @@ def main() -> None:
         print(f"target {key} {t['target']}: measured {t['measured']:.2f}, {state}")
     report = {
         "measured_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-        "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count(), "torch_threads": 1,
-                    "load_average_at_end": os.getloadavg()},
+        # The CPU's family and model too: the cost command tells a projection from another CPU apart.
+        "machine": {**machine_info(), "torch_threads": 1, "load_average_at_end": os.getloadavg()},
         "versions": package_versions(), "default_precision": default_precision,
         "members": {"paper_jobs": args.members, "small_nets_wide": args.members_wide}, "updates": updates,
         "updates_wide": updates_wide,

@@ -192,6 +192,15 @@ class CostModel:
         return (float(statistics.median(r.cpu_seconds for r in chosen)),
                 float(statistics.median(walls)) if walls else None, source)
 
+    def _bench_cpu(self) -> str:
+        """Which CPU bench.json was timed on, set against this one: a CPU generation can halve a job's time."""
+        timed_on = _cpu_of(self.bench or {})
+        if timed_on is None:
+            return " (its CPU not recorded)"
+        if timed_on == self.cpu:
+            return " (timed on this CPU)"
+        return f" (timed on another CPU: family {timed_on[0]} model {timed_on[1]})"
+
     def _schedule(self, job: Job) -> dict:
         return scale_schedule(self.config, self.scale, suite_of(job.runs[0].hparams))
 
@@ -275,7 +284,8 @@ class CostModel:
         if update_ms is None or eval_seconds is None:
             return JobEstimate(job.name, runs, None, "no measured rate")
         fraction = self.eval_fraction.get((first.task, first.method), 1.0)
-        source = "bench.json" + (f", evaluation at {100 * fraction:.0f}% of full length (measured)" if fraction < 1 else "")
+        source = ("bench.json" + self._bench_cpu()
+                  + (f", evaluation at {100 * fraction:.0f}% of full length (measured)" if fraction < 1 else ""))
         return JobEstimate(job.name, runs, runs * steps * update_ms / 1000 + eval_seconds, source)
 
 

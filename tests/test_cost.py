@@ -113,10 +113,10 @@ def test_a_finished_job_projects_only_jobs_of_its_precision_and_size(tmp_path):
     config, _, second = _one_finished_ipl_awac_job(tmp_path, {"eval_env_steps": 0}, 900.0)
     assert CostModel(config, "quick", tmp_path).estimate(second).source.startswith("measured")
     bf16 = dict(config, precision="bf16")  # the same cells in bf16: two jobs of 6, none finished
-    assert all(CostModel(bf16, "quick", tmp_path).estimate(j).source == "bench.json"
+    assert all(CostModel(bf16, "quick", tmp_path).estimate(j).source == "bench.json (its CPU not recorded)"
                for j in pending_jobs(bf16, ["table6"], tmp_path))
     smaller = dict(config, group_size=4)  # 4 runs per job: an ensemble of another size
-    assert all(CostModel(smaller, "quick", tmp_path).estimate(j).source == "bench.json"
+    assert all(CostModel(smaller, "quick", tmp_path).estimate(j).source == "bench.json (its CPU not recorded)"
                for j in pending_jobs(smaller, ["table6"], tmp_path))
 
 
@@ -155,6 +155,23 @@ def test_wall_clock_gives_a_job_on_several_threads_that_many_cores():
     assert wall_clock_seconds([4, 3], 1, threads=2) == 7  # --cores 1 still runs the jobs, one by one
 
 
+def test_a_bench_json_projection_says_which_cpu_it_was_timed_on(tmp_path):
+    """bench.json records the CPU bench/run.py ran on; a projection from it says whether that is this
+    CPU, and which it was when not (a CPU generation can halve a job's time)."""
+    config = dict(CONFIG, scale="quick")
+    config["experiments"] = {"table6": {**CONFIG["experiments"]["table6"], "tasks": ["drawer-open-v3"],
+                                        "runs": [{"method": "ipl_awac", "arch": "2x64"}]}}
+    _bench(tmp_path, ms=1.0, env_rate=1000.0)
+    bench_json = tmp_path / "results/bench/bench.json"
+    bench = json.loads(bench_json.read_text())
+    bench["machine"] = {"cpu_model": "AMD EPYC", "cpu_family": "25", "cpu_model_number": "1"}
+    bench_json.write_text(json.dumps(bench))
+    [job] = pending_jobs(config, ["table6"], tmp_path)
+    assert CostModel(config, "quick", tmp_path, cpu=("25", "1")).estimate(job).source == "bench.json (timed on this CPU)"
+    assert (CostModel(config, "quick", tmp_path, cpu=("26", "2")).estimate(job).source
+            == "bench.json (timed on another CPU: family 25 model 1)")
+
+
 def test_a_job_on_two_threads_is_costed_apart_from_one_thread_jobs(tmp_path):
     """A two-thread job spends more CPU time for less wall-clock: its rates never stand in for a
     one-thread job's, a two-thread job is projected from them (CPU and wall-clock), and before any
@@ -163,7 +180,7 @@ def test_a_job_on_two_threads_is_costed_apart_from_one_thread_jobs(tmp_path):
     bench = tmp_path / f"results/benchmarks/quick/train/{first.name}.tsv"
     bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n700\t0:11:40\t900\t1200.0\n")
     one_thread = CostModel(config, "quick", tmp_path).estimate(second)
-    assert one_thread.source == "bench.json"  # not the two-thread job's 1,200 CPU-s
+    assert one_thread.source == "bench.json (its CPU not recorded)"  # not the two-thread job's 1,200 CPU-s
     two_threads = CostModel(dict(config, threads=2), "quick", tmp_path).estimate(second)
     assert (two_threads.cpu_seconds, two_threads.wall_seconds) == (pytest.approx(1200.0), pytest.approx(700.0))
     projection = project(dict(config, threads=2), [second], tmp_path)

@@ -530,6 +530,12 @@ def test_provenance_page_shows_the_benchmarks_targets_and_profile(tmp_path):
     profile = page.split('id="bench-profile"')[1].split("</table>")[0]
     assert "<td>ipl_iql</td><td>3x256</td><td>bf16</td>" in profile
     assert ">27%<" in profile and ">30%<" in profile and "aten::bmm 19%" in profile
+    assert "its CPU's family and model were not recorded then" in page  # a bench.json from before it did
+    bench["machine"].update(cpu_model="AMD EPYC", cpu_family="25", cpu_model_number="1", cpu_vector="avx2")
+    (tmp_path / "results/bench/bench.json").write_text(json.dumps(bench))
+    _benchmark_site(tmp_path, tmp_path / "no_resources")
+    page = (tmp_path / "site/provenance.md").read_text()
+    assert "on Linux, AMD EPYC (Zen 3), family 25 model 1, avx2, 2 CPUs, one torch thread" in page
 
 
 def test_benchmark_artifacts_say_their_data_was_not_available(tmp_path):

@@ -47,7 +47,7 @@ from .format import (
     short_rev,
 )
 from .hyperparameters import hparam_sources, official_changes, official_code_context
-from .provenance import copy_downloads, cost_by_cpu, external_files, versions
+from .provenance import copy_downloads, cost_by_cpu, cpu_label, external_files, versions
 from .status import artifact_status, jobs_at_other_scales, run_protocol, scale_description
 
 PAPER_URL = "https://arxiv.org/abs/2305.15363"
@@ -344,12 +344,13 @@ def _provenance_page(pages: Pages, root: Path, config: dict, statuses: list[dict
     datasets = run_datasets(root, unique_runs)
     for dataset in datasets:
         dataset["artifacts"] = [s["title"] for s in statuses if any(d["path"] == dataset["path"] for d in s["datasets"])]
+    bench = read_json(root / "results" / "bench" / "bench.json")
     pages.write("provenance.md", "provenance.md.j2", versions=versions(statuses), downloads=downloads,
                 cost_by_cpu=cost_by_cpu(measured),
                 datasets=datasets, external=external_files(statuses),
                 seeds={s["id"]: distinct_values(s["runs"], lambda r: int(r["seed"])) for s in statuses if s["done"]},
                 data_seed=config["data_seed"], n_runs=n_runs,
-                bench=read_json(root / "results" / "bench" / "bench.json"))
+                bench=bench, bench_cpu=cpu_label(bench["machine"]) if (bench or {}).get("machine", {}).get("cpu_family") else None)
 
 
 # ------------------------------------------------------------------------------------------------
