@@ -552,8 +552,9 @@ findings:
       comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
       ranges from 26% to 52% across λ, a spread the last-quarter means do not have: it belongs to
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
-      verdict. λ = 0.1 has 1 of its 5 seeds so far, in the same shape (best 100% at step 37,500, 32.0% over
-      the last quarter, 30% final); λ = 4 and MR's reward-steps panel are not run yet.
+      verdict. λ = 0.1 has 2 of its 5 seeds so far, in the same shape (best 100% at steps 37,500 and 22,500,
+      32.0% and 35.2% over the last quarter, 30% and 45% final); λ = 4 is not run yet. MR's reward-steps panel has its first run (20k reward steps,
+      seed 1: best 100% at step 15,000, 41.8% over the last quarter, 40% final), in the same shape.
     evidence:
       file: results/paper/fig6_lambda.csv
       command: snakemake --cores 2 results/fig6_lambda.csv --config scale=paper finished_only=True
