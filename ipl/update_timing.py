@@ -126,7 +126,9 @@ def _keep_stepping(job: Job, threads: int, warmup: int, started, stop) -> None:
 _START_TIMEOUT = 300  # seconds for the jobs beside the timed one to start (import torch, build the agent)
 
 
-def time_job_update(job: Job, threads: int, updates: int = 30, warmup: int = 10, side_by_side: int = 1) -> float | None:
+# A cold first timing on a new machine came out 1.2-1.5x slow on 2 threads with 10 warm-up steps (38 ms
+# against 24-28 ms once warm), so warm up longer and take the median of more steps: ~5 s per kind.
+def time_job_update(job: Job, threads: int, updates: int = 100, warmup: int = 30, side_by_side: int = 1) -> float | None:
     """Wall-clock seconds of one training step of the whole job (all its runs together: drawing the
     batch and updating) on ``threads`` torch threads, the median of ``updates`` timed steps (per phase
     of training, weighted by its length, where the method has phases); None when the environment's
