@@ -554,8 +554,9 @@ findings:
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
       verdict. λ = 0.1 has 2 of its 5 seeds so far, in the same shape (best 100% at steps 37,500 and 22,500,
       32.0% and 35.2% over the last quarter, 30% and 45% final), and so has λ = 4's first seed (55% by step
-      7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first run (20k reward steps,
-      seed 1: best 100% at step 15,000, 41.8% over the last quarter, 40% final), in the same shape.
+      7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first two runs (20k reward steps,
+      seeds 1 and 2: best 100% at step 15,000 and 90% at step 57,500, 41.8% and 42.2% over the last quarter,
+      40% and 45% final), in the same shape.
     evidence:
       file: results/paper/fig6_lambda.csv
       command: snakemake --cores 2 results/fig6_lambda.csv --config scale=paper finished_only=True
