@@ -45,6 +45,7 @@ scales:
     eval_episodes: 2
     max_episode_steps: 20
     group_size: 8
+    batch_pairs: 2    # preference pairs per gradient step (Tables 4, 5: 16 MetaWorld, 8 D4RL / RoboMimic): cheap steps
     data: {profile: tiny, episodes_per_block: 2, episode_length: 60, pool_size: 4000}
     suites:
       d4rl: {steps: 40, eval_every: 20, eval_episodes: 2, max_episode_steps: 20}

@@ -228,6 +228,8 @@ def run_overrides(config: dict, run: Run) -> dict:
     }
     if "max_episode_steps" in scale:  # else the environment's own horizon
         overrides["eval"]["max_episode_steps"] = scale["max_episode_steps"]
+    if "batch_pairs" in scale:  # else the method's (Tables 4, 5)
+        overrides["data"]["batch_pairs"] = scale["batch_pairs"]
     if suite in BENCHMARK_SUITES:
         spec = benchmark_dataset(config, run.task)
         overrides["data"].update(segment_length=spec["segment_length"], window=spec["window"])

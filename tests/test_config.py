@@ -113,3 +113,26 @@ def test_finished_runs_get_no_job_whatever_the_grouping():
     table2 = [j for j in jobs if j.runs[0].task == "drawer-open-v3" and j.runs[0].method == "ipl_iql"
               and j.runs[0].sweep_key is None and j.runs[0].precision == "fp32"]
     assert sorted(len(j.runs) for j in table2) == [9]  # the other query sizes, 3 seeds each
+
+
+def test_a_scales_batch_size_reaches_its_runs_and_the_site_says_it_departs():
+    """The smoke scale trains on batches of 2 preference pairs (cheap steps); the paper and quick
+    scales keep the method's batch (Tables 4, 5), and the site lists smoke's as a departure."""
+    import yaml
+
+    from ipl.config import build_run_config
+    from ipl.plan import plan_jobs, run_overrides
+    from ipl.site.status import scale_description
+
+    config = yaml.safe_load(Path("config/config.yaml").read_text())
+    smoke = plan_jobs(config, "smoke")
+    assert smoke and all("--set data.batch_pairs=2 " in j.command() for j in smoke)
+    run = smoke[0].runs[0]
+    built = build_run_config(run.hparams, run.method, task=run.task, dataset=smoke[0].dataset, seed=run.seed,
+                             variant=run.variant, overrides=run_overrides(config, run))
+    assert built["data"]["batch_pairs"] == 2
+    assert not any("batch_pairs" in j.command() for scale in ("paper", "quick") for j in plan_jobs(config, scale))
+    departures = scale_description(config, "smoke", ("metaworld", "d4rl"))["departures"]
+    assert "MetaWorld: batches of 2 preference pairs (paper: 16)" in departures
+    assert "D4RL: batches of 2 preference pairs (paper: 8)" in departures
+    assert not any("preference pairs" in d for d in scale_description(config, "quick")["departures"])

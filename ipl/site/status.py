@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 from ipl.analysis.figures import counts_text, verdict_counts
-from ipl.config import ConfigError
+from ipl.config import ConfigError, load_hparams
 from ipl.data.official_metaworld import SITE_NOTE as OFFICIAL_DATA_NOTE
 from ipl.plan import scale_schedule, suite_of
 
@@ -91,6 +91,9 @@ def _suite_scale(config: dict, scale: str, suite: str) -> tuple[str, list[str]]:
                 departures.append(f"{label} {show(spec.get(key))} (paper: {show(paper.get(key))})")
         if len(spec["seeds"]) != len(paper["seeds"]):
             departures.append(f"{len(spec['seeds'])} seeds (paper: {len(paper['seeds'])})")
+        if spec.get("batch_pairs", paper.get("batch_pairs")) != paper.get("batch_pairs"):
+            tables = paper.get("batch_pairs") or load_hparams(suite)["common"]["data"]["batch_pairs"]
+            departures.append(f"batches of {spec['batch_pairs']} preference pairs (paper: {tables})")
         if not benchmark:
             if config["scales"][scale]["data"] != config["scales"]["paper"]["data"]:
                 departures.append("smaller datasets than the paper's")

@@ -52,6 +52,12 @@ properties:
         max_episode_steps: {type: integer, minimum: 1, maximum: 500}
         group_size: {type: integer, minimum: 1}
         stop_on_success: {type: boolean}
+        batch_pairs:
+          type: integer
+          minimum: 1
+          description: >-
+            preference pairs per gradient step at this scale, in every suite (unset: the method's value
+            of Table 4 / 5); a smaller batch is a departure from the paper, which the site states
         suites:
           type: object
           description: the D4RL / RoboMimic schedule of this scale (replaces the MetaWorld values)
