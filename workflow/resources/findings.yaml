@@ -554,10 +554,11 @@ findings:
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
       verdict. λ = 0.1 has 2 of its 5 seeds so far, in the same shape (best 100% at steps 37,500 and 22,500,
       32.0% and 35.2% over the last quarter, 30% and 45% final), and so has λ = 4's first seed (55% by step
-      7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first three runs (20k reward steps,
-      seeds 1-3: best 100% at step 15,000, 90% at step 57,500 and 95% at step 85,000; 41.8%, 42.2% and 35.5%
-      over the last quarter; 40%, 45% and 40% final), in the same shape: its mean curve peaks at 76.7%
-      (std 8.5) at step 52,500 and settles at 39.8% (std 3.1) over the last quarter.
+      7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first four runs (20k reward steps,
+      seeds 1-4: best 100% at step 15,000, 90% at step 57,500, 95% at step 85,000 and 90% at step 72,500;
+      41.8%, 42.2%, 35.5% and 47.5% over the last quarter; 40%, 45%, 40% and 50% final), in the same shape:
+      its mean curve peaks at 70.0% (std 6.1) at step 45,000 and settles at 41.8% (std 4.3) over the last
+      quarter.
     evidence:
       file: results/paper/fig6_lambda.csv
       command: snakemake --cores 2 results/fig6_lambda.csv --config scale=paper finished_only=True
