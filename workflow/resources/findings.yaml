@@ -552,9 +552,9 @@ findings:
       comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
       ranges from 26% to 52% across λ, a spread the last-quarter means do not have: it belongs to
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
-      verdict. λ = 0.1 has 3 of its 5 seeds so far, in the same shape (best 100% at steps 37,500 and 22,500 and
-      75% at step 22,500; 32.0%, 35.2% and 45.8% over the last quarter, 37.7% (std 5.9) for the three;
-      30%, 45% and 40% final), and so has λ = 4's first seed (55% by step
+      verdict. λ = 0.1 has 4 of its 5 seeds so far, in the same shape (best 100% at steps 37,500 and 22,500,
+      75% at step 22,500 and 95% at step 32,500; 32.0%, 35.2%, 45.8% and 28.3% over the last quarter,
+      35.3% (std 6.5) for the four; 30%, 45%, 40% and 10% final), and so has λ = 4's first seed (55% by step
       7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first four runs (20k reward steps,
       seeds 1-4: best 100% at step 15,000, 90% at step 57,500, 95% at step 85,000 and 90% at step 72,500;
       41.8%, 42.2%, 35.5% and 47.5% over the last quarter; 40%, 45%, 40% and 50% final), in the same shape:
