@@ -543,18 +543,19 @@ findings:
     text: >-
       The paper says IPL is "relatively consistent across different values of λ". On drawer-open with 500
       queries (IPL-IQL 3x256, 200k steps, 20 evaluation episodes every 2,500 steps; the table below is the
-      measurement) that holds for λ = 0.5, 1 and 2, in a shape the paper's statistic does not show. Every
-      seed of every λ first reaches 50% success between 7,500 and 25,000 steps, and each seed's best
-      checkpoint is at 80-100% (the per-seed curves are in results/paper/curves/fig6_lambda.csv); then the
-      policies fall back. Over the last quarter of training (steps 152,500 to 200,000) the three values
-      settle at 35.4% (std 18.5 over seeds), 35.3% (6.1) and 37.0% (6.2), within 2 points of each other.
-      The best checkpoint of the mean curve, the paper's statistic, is at 56-70% and
+      measurement) that holds for λ = 0.1, 0.5, 1 and 2, in a shape the paper's statistic does not show.
+      Every seed of every λ first reaches 50% success between 5,000 and 25,000 steps, and each seed's
+      best checkpoint is at 75-100% (the per-seed curves are in results/paper/curves/fig6_lambda.csv); then the
+      policies fall back. Over the last quarter of training (steps 152,500 to 200,000) the four values
+      settle at 34.2% (std 6.2 over seeds), 35.4% (18.5), 35.3% (6.1) and 37.0% (6.2),
+      within 3 points of each other.
+      The best checkpoint of the mean curve, the paper's statistic, is at 56-72% and
       comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
       ranges from 26% to 52% across λ, a spread the last-quarter means do not have: it belongs to
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
-      verdict. λ = 0.1 has 4 of its 5 seeds so far, in the same shape (best 100% at steps 37,500 and 22,500,
-      75% at step 22,500 and 95% at step 32,500; 32.0%, 35.2%, 45.8% and 28.3% over the last quarter,
-      35.3% (std 6.5) for the four; 30%, 45%, 40% and 10% final), and so has λ = 4's first seed (55% by step
+      verdict. λ = 0.1's five seeds peak at 100% at step 37,500, 100% at step 22,500, 75% at step 22,500, 95% at step 32,500 and 95% at step 25,000;
+      they spend the last quarter at 32.0%, 35.2%, 45.8%, 28.3% and 30.0%, and end at 30%, 45%, 40%, 10% and 15%.
+      λ = 4's first seed has the same shape (55% by step
       7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first four runs (20k reward steps,
       seeds 1-4: best 100% at step 15,000, 90% at step 57,500, 95% at step 85,000 and 90% at step 72,500;
       41.8%, 42.2%, 35.5% and 47.5% over the last quarter; 40%, 45%, 40% and 50% final), in the same shape:
