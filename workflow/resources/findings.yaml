@@ -555,8 +555,8 @@ findings:
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
       verdict. λ = 0.1's five seeds peak at 100% at step 37,500, 100% at step 22,500, 75% at step 22,500, 95% at step 32,500 and 95% at step 25,000;
       they spend the last quarter at 32.0%, 35.2%, 45.8%, 28.3% and 30.0%, and end at 30%, 45%, 40%, 10% and 15%.
-      λ = 4's first seed has the same shape (55% by step
-      7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final). MR's reward-steps panel has its first four runs (20k reward steps,
+      λ = 4's first two seeds have the same shape (seed 1: 55% by step 7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final;
+      seed 2: 100% at step 10,000, its first evaluation at 50% or more and its best, 31.5% over the last quarter, 40% final). MR's reward-steps panel has its first four runs (20k reward steps,
       seeds 1-4: best 100% at step 15,000, 90% at step 57,500, 95% at step 85,000 and 90% at step 72,500;
       41.8%, 42.2%, 35.5% and 47.5% over the last quarter; 40%, 45%, 40% and 50% final), in the same shape:
       its mean curve peaks at 70.0% (std 6.1) at step 45,000 and settles at 41.8% (std 4.3) over the last
