@@ -555,9 +555,10 @@ findings:
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
       verdict. λ = 0.1's five seeds peak at 100% at step 37,500, 100% at step 22,500, 75% at step 22,500, 95% at step 32,500 and 95% at step 25,000;
       they spend the last quarter at 32.0%, 35.2%, 45.8%, 28.3% and 30.0%, and end at 30%, 45%, 40%, 10% and 15%.
-      λ = 4's first three seeds have the same shape (seed 1: 55% by step 7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final;
+      λ = 4's first four seeds have the same shape (seed 1: 55% by step 7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final;
       seed 2: 100% at step 10,000, its first evaluation at 50% or more and its best, 31.5% over the last quarter, 40% final;
-      seed 3, one thread beside an MR run: 55% by step 10,000, best 65% at step 50,000, 33.0% over the last quarter, 60% final). MR's reward-steps panel has the five runs of its default (20k reward steps,
+      seed 3, one thread beside an MR run: 55% by step 10,000, best 65% at step 50,000, 33.0% over the last quarter, 60% final;
+      seed 4, one thread, beside λ = 4 seed 5: first succeeds at step 7,500 (35%), jumps to 75% at step 15,000 (its first evaluation at 50% or more and its best), 39.2% over the last quarter, 50% final). MR's reward-steps panel has the five runs of its default (20k reward steps,
       seeds 1-5: best 100% at step 15,000; 90% at step 57,500; 95% at step 85,000; 90% at step 72,500; 95% at step 10,000;
       41.8%, 42.2%, 35.5%, 47.5%, 45.0% over the last quarter; 40%, 45%, 40%, 50%, 40% final), in the same shape:
       its mean curve peaks at 68.0% (std 6.8) at step 45,000 and settles at 42.4% (std 4.0) over the last
