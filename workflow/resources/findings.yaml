@@ -543,22 +543,24 @@ findings:
     text: >-
       The paper says IPL is "relatively consistent across different values of λ". On drawer-open with 500
       queries (IPL-IQL 3x256, 200k steps, 20 evaluation episodes every 2,500 steps; the table below is the
-      measurement) that holds for λ = 0.1, 0.5, 1 and 2, in a shape the paper's statistic does not show.
+      measurement) that holds for all five values, λ = 0.1, 0.5, 1, 2 and 4, in a shape the paper's statistic
+      does not show.
       Every seed of every λ first reaches 50% success between 5,000 and 25,000 steps, and each seed's
-      best checkpoint is at 75-100% (the per-seed curves are in results/paper/curves/fig6_lambda.csv); then the
-      policies fall back. Over the last quarter of training (steps 152,500 to 200,000) the four values
-      settle at 34.2% (std 6.2 over seeds), 35.4% (18.5), 35.3% (6.1) and 37.0% (6.2),
-      within 3 points of each other.
+      best checkpoint is at 65-100% (the per-seed curves are in results/paper/curves/fig6_lambda.csv); then the
+      policies fall back. Over the last quarter of training (steps 152,500 to 200,000) the five values
+      settle at 34.2% (std 6.2 over seeds), 35.4% (18.5), 35.3% (6.1), 37.0% (6.2) and 31.7% (5.5),
+      within 6 points of each other.
       The best checkpoint of the mean curve, the paper's statistic, is at 56-72% and
-      comes at 25,000-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
+      comes at 17,500-57,500 steps; the final checkpoint alone (one evaluation of 20 episodes per seed)
       ranges from 26% to 52% across λ, a spread the last-quarter means do not have: it belongs to
       the single checkpoint (policies that still swing from one evaluation to the next), not to λ. Figure 6 is a plot without numbers in the paper's source, so these cells get no
       verdict. λ = 0.1's five seeds peak at 100% at step 37,500, 100% at step 22,500, 75% at step 22,500, 95% at step 32,500 and 95% at step 25,000;
       they spend the last quarter at 32.0%, 35.2%, 45.8%, 28.3% and 30.0%, and end at 30%, 45%, 40%, 10% and 15%.
-      λ = 4's first four seeds have the same shape (seed 1: 55% by step 7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final;
+      λ = 4's five seeds have the same shape (seed 1: 55% by step 7,500, best 70% at step 12,500, 32.5% over the last quarter, 60% final;
       seed 2: 100% at step 10,000, its first evaluation at 50% or more and its best, 31.5% over the last quarter, 40% final;
       seed 3, one thread beside an MR run: 55% by step 10,000, best 65% at step 50,000, 33.0% over the last quarter, 60% final;
-      seed 4, one thread, beside λ = 4 seed 5: first succeeds at step 7,500 (35%), jumps to 75% at step 15,000 (its first evaluation at 50% or more and its best), 39.2% over the last quarter, 50% final). MR's reward-steps panel has the five runs of its default (20k reward steps,
+      seed 4, one thread, beside λ = 4 seed 5: first succeeds at step 7,500 (35%), jumps to 75% at step 15,000 (its first evaluation at 50% or more and its best), 39.2% over the last quarter, 50% final;
+      seed 5, one thread, beside λ = 4 seed 4: 65% by step 7,500, best 85% at step 15,000, 22.2% over the last quarter, 10% final). MR's reward-steps panel has the five runs of its default (20k reward steps,
       seeds 1-5: best 100% at step 15,000; 90% at step 57,500; 95% at step 85,000; 90% at step 72,500; 95% at step 10,000;
       41.8%, 42.2%, 35.5%, 47.5%, 45.0% over the last quarter; 40%, 45%, 40%, 50%, 40% final), in the same shape:
       its mean curve peaks at 68.0% (std 6.8) at step 45,000 and settles at 42.4% (std 4.0) over the last
