@@ -566,8 +566,8 @@ findings:
       its mean curve peaks at 68.0% (std 6.8) at step 45,000 and settles at 42.4% (std 4.0) over the last
       quarter, 7.0 points above IPL-IQL at its default λ = 0.5 (35.4%, std 18.5), 95% CI -18 to +33 (Welch,
       five seeds each): five seeds cannot tell the two apart.
-      With 5,000 reward steps (a quarter of the default) MR's first two seeds (on both cores of a Zen 5):
-      seed 1 first succeeds at step 10,000, already at 65%, best 100% at step 27,500, final 50%, 48.3% over the last quarter; seed 2 (resumed from its step-87,500 checkpoint) first succeeds at step 10,000 (40%), is at 50% by step 17,500, best 85% at step 115,000, final 55%, 62.5% over the last quarter. Their last quarters are 48.3% and 62.5% (mean 55.4%), both above the range of the default's five seeds, 35.5–47.5% (mean 42.4%): two seeds are too few to set the two settings apart; the setting's other three seeds and the 10k and 50k settings are not run yet.
+      With 5,000 reward steps (a quarter of the default) MR's first three seeds (on both cores of a Zen 5):
+      seed 1 first succeeds at step 10,000, already at 65%, best 100% at step 27,500, final 50%, 48.3% over the last quarter; seed 2 (resumed from its step-87,500 checkpoint) first succeeds at step 10,000 (40%), is at 50% by step 17,500, best 85% at step 115,000, final 55%, 62.5% over the last quarter; seed 3 first succeeds at step 10,000 (5%), is at 50% by step 12,500, best 75% at step 30,000, final 40%, 42.8% over the last quarter. Their last quarters are 48.3%, 62.5% and 42.8% (mean 51.2%): two above the range of the default's five seeds, 35.5–47.5% (mean 42.4%), and one inside it; three seeds are too few to set the two settings apart; the setting's other two seeds and the 10k and 50k settings are not run yet.
     evidence:
       file: results/paper/fig6_lambda.csv
       command: snakemake --cores 2 results/fig6_lambda.csv --config scale=paper finished_only=True
